@@ -1,0 +1,54 @@
+# symgrasp: shape completion and grasp planning benchmark (ICRA 2015 reproduction).
+cmake_minimum_required(VERSION 3.22)
+project(symgrasp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SYMGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SYMGRASP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+# Baseline instruction set for the whole project: PCL's headers switch on __AVX__ while Debian's
+# library is built for SSE2, so -march=native crashes PCL (BUILD-NOTES pitfall 2).
+add_compile_options(-march=x86-64-v2 -Wall -Wextra -Wpedantic)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+find_program(LLD_PROGRAM ld.lld)
+if(LLD_PROGRAM)
+  add_link_options(-fuse-ld=lld)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SymgraspDependencies)
+include(SymgraspBuildInfo)
+
+# Module helper: one library target per folder under src/, public header <module>/<module>.hpp.
+function(symgrasp_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(symgrasp_${name} STATIC ${M_SOURCES})
+  add_library(symgrasp::${name} ALIAS symgrasp_${name})
+  target_include_directories(symgrasp_${name} PUBLIC "${PROJECT_SOURCE_DIR}/src")
+  target_link_libraries(symgrasp_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+endfunction()
+
+foreach(module core io eval results app)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt")
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+if(SYMGRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SYMGRASP_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/benchmarks/micro/CMakeLists.txt")
+  add_subdirectory(benchmarks/micro)
+endif()
