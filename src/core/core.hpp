@@ -265,6 +265,14 @@ class RandomStream {
 };
 
 // ---------------------------------------------------------------------------------------------
+// Files (files.cpp).
+
+/// Writes `content` to `path` through a temporary file in the same folder and a rename, so that
+/// a killed run never leaves a half-written file. Creates missing parent folders. Throws
+/// std::runtime_error naming the path on failure.
+void write_file_atomic(const std::string& path, const std::string& content);
+
+// ---------------------------------------------------------------------------------------------
 // Timing: the algorithm alone, steady clock, milliseconds in reports.
 
 class Stopwatch {

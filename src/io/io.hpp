@@ -1,0 +1,217 @@
+// symgrasp io: mesh import and normalization (assimp), mesh export, strict YAML configs with
+// file:line:column errors, and the object datasets (procedural household objects, YCB manifest).
+// Every function that reads a user's file throws InputError naming that file on bad input.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/core.hpp"
+
+namespace symgrasp::io {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// Meshes (mesh_import.cpp, mesh_export.cpp).
+
+/// Length unit of a mesh file. `kAuto` guesses metres or millimetres from the size (household
+/// objects are 2–60 cm: a largest extent of at least 2 units is read as millimetres) and warns.
+enum class LengthUnit { kAuto, kMillimetre, kCentimetre, kMetre };
+LengthUnit parse_length_unit(const std::string& text);  ///< "auto" | "mm" | "cm" | "m"
+double metres_per_unit(LengthUnit unit);                 ///< 0.001, 0.01, 1; not for kAuto
+std::string to_string(LengthUnit unit);
+
+/// How to bring an imported mesh into the object frame (DESIGN §4).
+struct MeshImportOptions {
+  LengthUnit units = LengthUnit::kAuto;  ///< unit of the file's coordinates
+  /// Axis of the file that points up: "x", "y", "z", "-x", "-y", "-z", or "auto" = "y" for glTF
+  /// and Collada (Y-up by specification, and assimp converts Collada to Y-up), "z" otherwise.
+  std::string up = "auto";
+  /// If > 0, uniform rescale so that the largest extent becomes this many metres.
+  double scale_to_max_extent = 0.0;
+  /// Vertex weld tolerance in metres after unit conversion (0: bit-identical positions only).
+  double weld_tolerance = 0.0;
+};
+
+/// A mesh in its object frame: resting on z = 0, centred in x-y (bounding-box centre), z up,
+/// metres. `object_T_file` (with `scale`) maps file coordinates into that frame:
+/// p_object = object_T_file * (scale * p_file).
+struct NormalizedMesh {
+  Mesh mesh;
+  double scale = 1.0;                   ///< metres per file unit, times any rescale
+  Pose object_T_file = Pose::Identity();
+  LengthUnit units_used = LengthUnit::kMetre;
+  std::size_t welded_vertices = 0;      ///< vertices merged by the weld
+  std::size_t dropped_faces = 0;        ///< degenerate (zero-area) faces removed
+  std::vector<std::string> warnings;    ///< valid but unusual input, for the log and the record
+};
+
+/// Reads any format assimp supports (OBJ, STL, PLY, DAE, glTF/GLB, OFF, ...), flattens the
+/// scene graph, triangulates. Throws InputError naming `path` when it is missing, not a regular
+/// file, empty, unsupported, or holds no triangles, and on NaN/Inf coordinates.
+Mesh import_mesh(const fs::path& path);
+
+/// Welds, removes degenerate faces, resolves units and up axis, rests on z = 0 and centres in
+/// x-y. Throws InputError (naming `source` as the input) when nothing is left or the size is
+/// absurd (largest extent under 2 mm or over 5 m after unit conversion).
+NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,
+                              const std::string& format_hint = "");
+
+/// import_mesh + normalize_mesh.
+NormalizedMesh load_mesh(const fs::path& path, const MeshImportOptions& options);
+
+/// Wavefront OBJ text of a mesh: positions at 9 significant digits, 1-based faces.
+std::string obj_text(const Mesh& mesh);
+/// Writes obj_text(mesh) to `path` atomically.
+void write_obj(const Mesh& mesh, const fs::path& path);
+
+// ---------------------------------------------------------------------------------------------
+// Strict configuration (config.cpp). A ConfigSection reads one YAML mapping; every read names
+// its default and documentation, and marks the key as known. `check_no_unknown_keys` on the root
+// then reports any key nobody read, with file:line:column. Wrong types and values are InputErrors
+// with the same position.
+
+/// Documentation of one key, recorded as it is read (for `bench list keys`).
+struct KeyDoc {
+  std::string path, default_value, doc;
+};
+
+class ConfigSection {
+ public:
+  /// Parses `path`; InputError on a missing file, YAML syntax error (with line:column), an
+  /// empty file or a top level that is not a mapping.
+  static ConfigSection load_file(const fs::path& path);
+  /// Parses YAML text; `source` names it in errors.
+  static ConfigSection load_string(const std::string& text, const std::string& source);
+
+  ConfigSection(const ConfigSection&);
+  ConfigSection& operator=(const ConfigSection&);
+  ~ConfigSection();
+
+  const fs::path& file() const;     ///< the YAML file ("" for strings)
+  fs::path directory() const;       ///< folder against which relative paths resolve
+  std::string path() const;         ///< dotted key path of this section ("" at the root)
+  bool has(const std::string& key) const;
+  std::vector<std::string> keys() const;  ///< keys present, in file order
+
+  double number(const std::string& key, double fallback, const std::string& doc,
+                double min = -std::numeric_limits<double>::infinity(),
+                double max = std::numeric_limits<double>::infinity()) const;
+  long integer(const std::string& key, long fallback, const std::string& doc,
+               long min = std::numeric_limits<long>::min(), long max = std::numeric_limits<long>::max()) const;
+  bool boolean(const std::string& key, bool fallback, const std::string& doc) const;
+  /// A string; when `choices` is not empty the value must be one of them.
+  std::string string(const std::string& key, const std::string& fallback, const std::string& doc,
+                     const std::vector<std::string>& choices = {}) const;
+  /// A required string (InputError when absent).
+  std::string required_string(const std::string& key, const std::string& doc,
+                              const std::vector<std::string>& choices = {}) const;
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback,
+                              const std::string& doc) const;
+  /// A required list of [a, b] number pairs (2-D points), at least `min_count` of them.
+  std::vector<Vec2> points2(const std::string& key, const std::string& doc, std::size_t min_count = 1) const;
+  /// A list of strings; a single scalar is accepted as a one-element list.
+  std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& fallback,
+                                   const std::string& doc) const;
+  /// A path resolved against directory(); "" when absent and `fallback` is empty.
+  fs::path file_path(const std::string& key, const std::string& fallback, const std::string& doc) const;
+
+  /// A nested mapping (an empty section when absent).
+  ConfigSection section(const std::string& key, const std::string& doc) const;
+  /// Items of a sequence of mappings or scalars. A scalar item is returned as a section whose
+  /// `scalar()` holds it.
+  std::vector<ConfigSection> list(const std::string& key, const std::string& doc) const;
+  std::optional<std::string> scalar() const;  ///< set when this section is a scalar list item
+
+  /// "file:line:column" of `key` (or of this section when `key` is empty).
+  std::string location(const std::string& key = "") const;
+  /// Throws InputError "file:line:col: key 'path.key': message".
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+  /// Throws InputError for the first key in the whole file that no read asked for.
+  void check_no_unknown_keys() const;
+  /// Keys documented so far, in reading order.
+  std::vector<KeyDoc> documented_keys() const;
+  /// The whole file as JSON text (for the config echo in results.json).
+  std::string to_json() const;
+
+ private:
+  struct State;
+  struct Impl;
+  explicit ConfigSection(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Datasets (dataset.cpp, procedural.cpp).
+
+/// What an object really is, for evaluation and grasp execution only.
+struct GroundTruth {
+  std::string category = "unknown";  ///< "rotational" | "linear" | "irregular" | "unknown"
+  std::optional<Line> axis;          ///< symmetry axis (rotational) or extrusion axis (linear)
+  /// Closed profile: (r, z) half-plane polygon for rotational objects, inner walls included;
+  /// the cross-section polygon (u, v) for linear ones (u = v × axis, v the polygon's second axis).
+  std::vector<Vec2> profile;
+  bool hollow = false;               ///< profile has inner walls (mug, cup, bowl, roll)
+  double graspable_width = std::numeric_limits<double>::quiet_NaN();  ///< m, see CONVENTIONS
+  double volume = std::numeric_limits<double>::quiet_NaN();           ///< m³, analytic
+  double area = std::numeric_limits<double>::quiet_NaN();             ///< m², analytic
+};
+
+/// How a procedural object's mesh is built: a closed (r, z) profile revolved about +z, or a
+/// counter-clockwise (u, v) polygon extruded by `length` along `axis` (u = v × axis, v = +z for
+/// a horizontal axis; u = x, v = y for axis z).
+struct ProceduralShape {
+  std::string kind;           ///< "revolve" | "extrude"
+  std::vector<Vec2> polygon;  ///< the profile (revolve) or cross-section (extrude), metres
+  int segments = 96;          ///< around the axis (revolve)
+  double length = 0.0;        ///< extrusion length, metres
+  std::string axis = "z";     ///< extrusion axis: "x", "y" or "z"
+};
+
+/// One object of a dataset: where its mesh comes from and what it is.
+struct ObjectSpec {
+  std::string dataset;      ///< "household", "ycb", or "file" for a mesh given by path
+  std::string name;         ///< unique within the dataset
+  std::string description;
+  std::string license;      ///< e.g. "CC-BY-4.0 (YCB ...)" for attribution in reports
+  fs::path mesh_path;       ///< file to import ("" for procedural objects until materialized)
+  MeshImportOptions import;
+  GroundTruth truth;
+  std::optional<Vec3> expected_extents;  ///< manifest's bbox extents in metres, where known
+  std::optional<ProceduralShape> procedural;  ///< set for generated objects
+  std::string shape_kind;  ///< as written in the manifest: revolve, spheroid, box, rounded_box, extrude, mesh
+  std::string full_name() const { return dataset + "/" + name; }
+};
+
+/// Where the datasets live; each path can be overridden by config, CLI or environment.
+struct DatasetPaths {
+  fs::path household_manifest;  ///< datasets/household.yaml
+  fs::path ycb_folder;          ///< the folder holding MANIFEST.yaml (../shared/meshes)
+  /// Defaults: <source>/datasets/household.yaml; $SYMGRASP_MESHES, else <source>/../shared/meshes.
+  static DatasetPaths defaults();
+};
+
+/// The procedural household objects of `manifest` (InputError naming the file and key on error).
+std::vector<ObjectSpec> load_household_dataset(const fs::path& manifest);
+/// Objects of ../shared/meshes/MANIFEST.yaml; InputError when the folder or manifest is missing.
+std::vector<ObjectSpec> load_ycb_dataset(const fs::path& folder);
+
+/// The mesh of a procedural object in its object frame (exact, before any file round trip).
+Mesh build_procedural_mesh(const ObjectSpec& spec);
+/// Ground-truth axis of a procedural shape in the object frame.
+Line procedural_axis(const ProceduralShape& shape);
+/// Writes a procedural object's mesh to `folder/<name>.obj` (if not already identical) and
+/// points `spec.mesh_path` at it, so that it is read back through assimp like any other mesh.
+void materialize_procedural(ObjectSpec& spec, const fs::path& folder);
+
+/// Loads an object's mesh in its object frame (materializes procedural objects into
+/// `mesh_cache` first).
+NormalizedMesh load_object_mesh(ObjectSpec& spec, const fs::path& mesh_cache);
+
+}  // namespace symgrasp::io

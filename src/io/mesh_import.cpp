@@ -1,0 +1,187 @@
+// Mesh import through assimp and normalization into the object frame (DESIGN §4).
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "io/io.hpp"
+
+namespace symgrasp::io {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, Mesh& out) {
+  const aiMatrix4x4 T = parent * node->mTransformation;
+  for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+    const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+    if (!(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    const int base = int(out.vertices.size());
+    for (unsigned i = 0; i < m->mNumVertices; ++i) {
+      const aiVector3D v = T * m->mVertices[i];
+      out.vertices.emplace_back(v.x, v.y, v.z);
+    }
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines are not surfaces
+      out.faces.emplace_back(base + int(face.mIndices[0]), base + int(face.mIndices[1]),
+                             base + int(face.mIndices[2]));
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], T, out);
+}
+
+// Rotation taking the file's up axis to +z (a proper rotation, so orientation is kept).
+Eigen::Matrix3d up_to_z(const std::string& up, const std::string& source) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  if (up == "z") return I;
+  if (up == "-z") return Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
+  if (up == "y") return Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()).toRotationMatrix();   // y -> z
+  if (up == "-y") return Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()).toRotationMatrix();
+  if (up == "x") return Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitY()).toRotationMatrix();  // x -> z
+  if (up == "-x") return Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
+  throw InputError(source + ": up axis '" + up + "' is not one of x, y, z, -x, -y, -z, auto");
+}
+
+}  // namespace
+
+LengthUnit parse_length_unit(const std::string& text) {
+  if (text == "auto") return LengthUnit::kAuto;
+  if (text == "mm") return LengthUnit::kMillimetre;
+  if (text == "cm") return LengthUnit::kCentimetre;
+  if (text == "m") return LengthUnit::kMetre;
+  throw InputError("unit '" + text + "' is not one of auto, mm, cm, m");
+}
+
+double metres_per_unit(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::kMillimetre: return 0.001;
+    case LengthUnit::kCentimetre: return 0.01;
+    case LengthUnit::kMetre: return 1.0;
+    case LengthUnit::kAuto: break;
+  }
+  throw std::logic_error("metres_per_unit: kAuto has no fixed scale");
+}
+
+std::string to_string(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::kAuto: return "auto";
+    case LengthUnit::kMillimetre: return "mm";
+    case LengthUnit::kCentimetre: return "cm";
+    case LengthUnit::kMetre: return "m";
+  }
+  return "?";
+}
+
+Mesh import_mesh(const fs::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(name + ": mesh file not found");
+  if (!fs::is_regular_file(path, ec)) throw InputError(name + ": not a regular file (a mesh file was expected)");
+  if (fs::file_size(path, ec) == 0) throw InputError(name + ": mesh file is empty");
+  Assimp::Importer importer;
+  const std::string ext = lower(path.extension().string());
+  if (ext.empty() || !importer.IsExtensionSupported(ext))
+    throw InputError(name + ": unsupported mesh format '" + ext +
+                     "' (expected one assimp reads: .obj .stl .ply .dae .gltf .glb .off ...)");
+  // PreTransformVertices is not used: it drops node transforms of some formats' cameras and
+  // lights; the scene graph is flattened below instead.
+  const aiScene* scene = importer.ReadFile(
+      path.string(), aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  if (!scene || !scene->mRootNode)
+    throw InputError(name + ": assimp could not read the mesh: " + importer.GetErrorString());
+  Mesh mesh;
+  collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
+  if (mesh.faces.empty()) throw InputError(name + ": the file holds no triangles");
+  for (const Vec3& v : mesh.vertices)
+    if (!v.allFinite()) throw InputError(name + ": vertex coordinates include NaN or Inf");
+  return mesh;
+}
+
+NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,
+                              const std::string& format_hint) {
+  NormalizedMesh out;
+  if (mesh.faces.empty()) throw InputError(source + ": the mesh has no faces");
+  for (const Vec3& v : mesh.vertices)
+    if (!v.allFinite()) throw InputError(source + ": vertex coordinates include NaN or Inf");
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k)
+      if (f[k] < 0 || std::size_t(f[k]) >= mesh.vertices.size())
+        throw InputError(source + ": a face refers to a vertex that does not exist");
+
+  // Units first, so that the weld tolerance and the size checks are in metres.
+  const double raw_extent = bounding_box(mesh.vertices).extents().maxCoeff();
+  LengthUnit unit = options.units;
+  if (unit == LengthUnit::kAuto) {
+    unit = raw_extent >= 2.0 ? LengthUnit::kMillimetre : LengthUnit::kMetre;
+    if (unit == LengthUnit::kMillimetre)
+      out.warnings.push_back("units: auto read the mesh as millimetres (largest extent " +
+                             std::to_string(raw_extent) + " units); set `units` to be sure");
+  }
+  out.units_used = unit;
+  double scale = metres_per_unit(unit);
+  for (Vec3& v : mesh.vertices) v *= scale;
+
+  const std::size_t before = mesh.faces.size();
+  out.welded_vertices = weld_vertices(mesh, options.weld_tolerance);
+  // Zero-area faces (collinear corners) carry no surface: drop them.
+  std::vector<Eigen::Vector3i> faces;
+  for (const auto& f : mesh.faces) {
+    const Vec3& a = mesh.vertices[f[0]];
+    if ((mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm() > 0.0) faces.push_back(f);
+  }
+  mesh.faces = std::move(faces);
+  out.dropped_faces = before - mesh.faces.size();
+  if (mesh.faces.empty()) throw InputError(source + ": every face is degenerate (zero area)");
+  if (out.dropped_faces > 0)
+    out.warnings.push_back(std::to_string(out.dropped_faces) + " degenerate faces removed");
+
+  std::string up = options.up;
+  if (up == "auto") {
+    const std::string hint = lower(format_hint);
+    up = (hint == ".gltf" || hint == ".glb" || hint == ".dae") ? "y" : "z";
+  }
+  Pose R = Pose::Identity();
+  R.linear() = up_to_z(up, source);
+  for (Vec3& v : mesh.vertices) v = R * v;
+
+  Box3 box = bounding_box(mesh.vertices);
+  const double extent = box.extents().maxCoeff();
+  if (options.scale_to_max_extent > 0.0) {
+    const double s = options.scale_to_max_extent / extent;
+    for (Vec3& v : mesh.vertices) v *= s;
+    scale *= s;
+    box = bounding_box(mesh.vertices);
+  } else if (extent < 0.002 || extent > 5.0) {
+    throw InputError(source + ": absurd size: largest extent " + std::to_string(extent) +
+                     " m after reading it as " + to_string(unit) + " (expected 2 mm to 5 m; set `units`)");
+  }
+  const Vec3 shift(-box.center().x(), -box.center().y(), -box.min.z());
+  for (Vec3& v : mesh.vertices) v += shift;
+
+  Pose T = Pose::Identity();
+  T.linear() = up_to_z(up, source);
+  T.translation() = shift;
+  out.object_T_file = T;
+  out.scale = scale;
+  out.mesh = std::move(mesh);
+  const MeshTopology topo = mesh_topology(out.mesh);
+  if (topo.non_manifold_edges > 0)
+    out.warnings.push_back(std::to_string(topo.non_manifold_edges) + " non-manifold edges");
+  return out;
+}
+
+NormalizedMesh load_mesh(const fs::path& path, const MeshImportOptions& options) {
+  NormalizedMesh m = normalize_mesh(import_mesh(path), options, path.string(), path.extension().string());
+  for (const auto& w : m.warnings) spdlog::warn("{}: {}", path.string(), w);
+  return m;
+}
+
+}  // namespace symgrasp::io

@@ -1,0 +1,53 @@
+// The metric registry: names, units, which direction is better, default baseline tolerances.
+// Tolerances are absolute, in the metric's unit; they are chosen to exceed run-to-run noise on
+// a fixed seed (zero: results are deterministic) and cross-machine floating-point drift, while
+// catching real algorithmic changes.
+#include <algorithm>
+
+#include "results/results.hpp"
+
+namespace symgrasp::results {
+
+const std::vector<MetricInfo>& metric_registry() {
+  static const std::vector<MetricInfo> registry = {
+      // Surface metrics (DESIGN §10), completed shape vs ground truth.
+      {"accuracy_mm", "mm", Better::kLower, false, 0.05,
+       "mean distance of completed points to the ground-truth mesh (the paper's metric)"},
+      {"accuracy_median_mm", "mm", Better::kLower, false, 0.05, "median of the accuracy distances"},
+      {"accuracy_p95_mm", "mm", Better::kLower, false, 0.1, "95th percentile of the accuracy distances"},
+      {"completeness_mm", "mm", Better::kLower, false, 0.05,
+       "mean distance of ground-truth surface samples to the completion"},
+      {"chamfer_l1_mm", "mm", Better::kLower, false, 0.05,
+       "Chamfer-L1: mean of accuracy and completeness (unsquared distances)"},
+      {"fscore_2mm", "", Better::kHigher, false, 0.01, "F-score of precision and recall within 2 mm"},
+      {"fscore_5mm", "", Better::kHigher, false, 0.01, "F-score of precision and recall within 5 mm"},
+      {"hausdorff_mm", "mm", Better::kLower, false, 0.5, "symmetric Hausdorff distance"},
+      {"hausdorff_p95_mm", "mm", Better::kLower, false, 0.2, "95th percentile Hausdorff distance"},
+      {"axis_angle_deg", "deg", Better::kLower, false, 0.1, "angle between fitted and true axis"},
+      {"axis_offset_mm", "mm", Better::kLower, false, 0.1, "distance between fitted and true axis"},
+      // Dataset checks.
+      {"volume_error_pct", "%", Better::kLower, false, 0.01,
+       "|mesh volume - analytic volume| / analytic volume, after the file round trip"},
+      {"area_error_pct", "%", Better::kLower, false, 0.01, "|mesh area - analytic area| / analytic area"},
+      {"watertight", "", Better::kHigher, false, 0.0, "fraction of meshes closed and edge-manifold after welding"},
+      {"width_error_mm", "mm", Better::kLower, false, 0.01,
+       "|minimum horizontal width - ground-truth graspable width| for solid objects"},
+      {"volume_ml", "ml", Better::kNeither, false, 0.01, "enclosed volume"},
+      {"area_cm2", "cm2", Better::kNeither, false, 0.01, "surface area"},
+      // Run health.
+      {"failed_trials", "", Better::kLower, false, 0.0, "trials that ended with status failed"},
+      {"ok_fraction", "", Better::kHigher, false, 0.0, "fraction of trials with status ok"},
+      // Timings: reported, never failed.
+      {"load_ms", "ms", Better::kLower, true, 0.0, "mesh import and normalization time"},
+      {"wall_ms", "ms", Better::kLower, true, 0.0, "wall time of the whole run"},
+  };
+  return registry;
+}
+
+const MetricInfo* find_metric(const std::string& name) {
+  const auto& r = metric_registry();
+  const auto it = std::find_if(r.begin(), r.end(), [&](const MetricInfo& m) { return m.name == name; });
+  return it == r.end() ? nullptr : &*it;
+}
+
+}  // namespace symgrasp::results

@@ -1,0 +1,1 @@
+symgrasp_test(test_eval SOURCES test_surface_metrics.cpp LIBS symgrasp::eval)
