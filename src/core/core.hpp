@@ -115,9 +115,10 @@ struct MeshTopology {
 /// Topology over the vertices that faces use. Weld first (weld_vertices) for scanned meshes.
 MeshTopology mesh_topology(const Mesh& mesh);
 
-/// Merges vertices closer than `tolerance` (metres; 0 merges bit-identical positions only), drops
-/// faces that became degenerate and vertices no face uses. Importers split vertices along UV
-/// seams; topology tests are meaningless before this. Returns the number of vertices merged.
+/// Merges vertices closer than `tolerance` (metres; 0 merges bit-identical positions only) unless
+/// an edge joins them, drops faces that became degenerate and vertices no face uses. Importers
+/// split vertices along UV seams; topology tests are meaningless before this. Returns the number
+/// of vertices merged.
 std::size_t weld_vertices(Mesh& mesh, double tolerance);
 
 /// Smallest width of the mesh's footprint over horizontal directions (the minimum caliper width

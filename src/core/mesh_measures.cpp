@@ -71,20 +71,49 @@ MeshTopology mesh_topology(const Mesh& mesh) {
 
 std::size_t weld_vertices(Mesh& mesh, double tolerance) {
   const std::size_t n = mesh.vertices.size();
+  // Vertices joined by an edge are never merged, even where they coincide: importers split
+  // vertices along UV seams into copies that share no face, whereas two distinct vertices at one
+  // position joined by an edge are the scan's own topology (merging them would collapse faces
+  // and open a closed surface).
+  std::vector<std::vector<int>> neighbours(n);
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      neighbours[f[k]].push_back(f[(k + 1) % 3]);
+      neighbours[f[k]].push_back(f[(k + 2) % 3]);
+    }
+  for (auto& nb : neighbours) {
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+  }
   std::vector<int> remap(n, -1);
   std::vector<Vec3> kept;
+  std::vector<std::vector<int>> members;  // original vertices merged into each kept vertex
   kept.reserve(n);
+  auto compatible = [&](int kept_index, int vertex) {
+    for (int m : members[kept_index])
+      if (std::binary_search(neighbours[vertex].begin(), neighbours[vertex].end(), m)) return false;
+    return true;
+  };
+  auto keep = [&](int vertex) {
+    kept.push_back(mesh.vertices[vertex]);
+    members.push_back({vertex});
+    return int(kept.size()) - 1;
+  };
   if (tolerance <= 0.0) {
-    std::map<std::array<double, 3>, int> index;
+    std::map<std::array<double, 3>, std::vector<int>> index;  // position -> kept vertices there
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& v = mesh.vertices[i];
-      auto [it, inserted] = index.emplace(std::array<double, 3>{v.x(), v.y(), v.z()}, int(kept.size()));
-      if (inserted) kept.push_back(v);
-      remap[i] = it->second;
+      auto& here = index[{v.x(), v.y(), v.z()}];
+      int found = -1;
+      for (int j : here)
+        if (compatible(j, int(i))) { found = j; break; }
+      if (found < 0) here.push_back(found = keep(int(i)));
+      else members[found].push_back(int(i));
+      remap[i] = found;
     }
   } else {
-    // Grid hash with cell = tolerance; a vertex merges with the first kept vertex within
-    // tolerance in its own or the 26 neighbouring cells.
+    // Grid hash with cell = tolerance; a vertex merges with the first compatible kept vertex
+    // within tolerance in its own or the 26 neighbouring cells.
     auto cell_of = [&](const Vec3& v) {
       return std::array<long long, 3>{static_cast<long long>(std::floor(v.x() / tolerance)),
                                       static_cast<long long>(std::floor(v.y() / tolerance)),
@@ -101,13 +130,10 @@ std::size_t weld_vertices(Mesh& mesh, double tolerance) {
             auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
             if (it == grid.end()) continue;
             for (int j : it->second)
-              if ((kept[j] - v).norm() <= tolerance) { found = j; break; }
+              if ((kept[j] - v).norm() <= tolerance && compatible(j, int(i))) { found = j; break; }
           }
-      if (found < 0) {
-        found = int(kept.size());
-        kept.push_back(v);
-        grid[c].push_back(found);
-      }
+      if (found < 0) grid[c].push_back(found = keep(int(i)));
+      else members[found].push_back(int(i));
       remap[i] = found;
     }
   }

@@ -48,6 +48,13 @@ std::string generic_path(const std::string& p) {
   return out;
 }
 
+// The value of `key` in a mapping, undefined when absent (const access never inserts).
+YAML::Node lookup_key(const YAML::Node& map, const std::string& key) {
+  if (!map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& m = map;
+  return m[key];
+}
+
 std::string format_mark(const std::string& source, const YAML::Mark& m) {
   if (m.line < 0) return source;
   return fmt::format("{}:{}:{}", source, m.line + 1, m.column + 1);
@@ -174,9 +181,7 @@ fs::path ConfigSection::directory() const {
 
 std::string ConfigSection::path() const { return impl_->path; }
 
-bool ConfigSection::has(const std::string& key) const {
-  return impl_->node.IsMap() && impl_->node[key].IsDefined();
-}
+bool ConfigSection::has(const std::string& key) const { return lookup_key(impl_->node, key).IsDefined(); }
 
 std::vector<std::string> ConfigSection::keys() const {
   std::vector<std::string> k;
@@ -207,7 +212,7 @@ void ConfigSection::fail(const std::string& key, const std::string& message) con
     if (std::none_of(docs.begin(), docs.end(), [&](const KeyDoc& d) { return d.path == generic; })) \
       docs.push_back({generic, fallback_text, doc});                                        \
   }                                                                                         \
-  const YAML::Node value = impl_->node.IsMap() ? impl_->node[key] : YAML::Node();           \
+  const YAML::Node value = lookup_key(impl_->node, key);                                   \
   const bool present = value.IsDefined();                                                   \
   if (present && value.IsNull()) fail(key, "has no value (remove the key to use the default)");
 

@@ -116,8 +116,8 @@ ObjectSpec read_household_object(const ConfigSection& item) {
   }
   t.axis = procedural_axis(shape);
   t.profile = shape.polygon;
-  // A revolved profile is hollow when it leaves the axis nowhere (a roll) or has inner walls:
-  // some horizontal line crosses it more than twice.
+  // A revolved profile is hollow when it never touches the axis (a roll) or has inner walls:
+  // some horizontal line crosses its off-axis edges at least twice (an overhang would too).
   if (shape.kind == "revolve") {
     const auto& p = shape.polygon;
     bool touches_axis = false;
@@ -134,7 +134,7 @@ ObjectSpec read_household_object(const ConfigSection& item) {
       }
       max_crossings = std::max(max_crossings, crossings);
     }
-    t.hollow = !touches_axis || max_crossings > 2;
+    t.hollow = !touches_axis || max_crossings >= 2;
     // Shift the profile like the mesh (rest on z = 0).
     for (Vec2& q : t.profile) q.y() -= box.min.y();
   }

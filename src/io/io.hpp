@@ -47,7 +47,7 @@ struct NormalizedMesh {
   Pose object_T_file = Pose::Identity();
   LengthUnit units_used = LengthUnit::kMetre;
   std::size_t welded_vertices = 0;      ///< vertices merged by the weld
-  std::size_t dropped_faces = 0;        ///< degenerate (zero-area) faces removed
+  std::size_t dropped_faces = 0;        ///< faces whose corners the weld merged, removed
   std::vector<std::string> warnings;    ///< valid but unusual input, for the log and the record
 };
 

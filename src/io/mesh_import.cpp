@@ -94,7 +94,8 @@ Mesh import_mesh(const fs::path& path) {
   // PreTransformVertices is not used: it drops node transforms of some formats' cameras and
   // lights; the scene graph is flattened below instead.
   const aiScene* scene = importer.ReadFile(
-      path.string(), aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+      path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode)
     throw InputError(name + ": assimp could not read the mesh: " + importer.GetErrorString());
   Mesh mesh;
@@ -130,18 +131,20 @@ NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const
   for (Vec3& v : mesh.vertices) v *= scale;
 
   const std::size_t before = mesh.faces.size();
-  out.welded_vertices = weld_vertices(mesh, options.weld_tolerance);
-  // Zero-area faces (collinear corners) carry no surface: drop them.
-  std::vector<Eigen::Vector3i> faces;
+  out.welded_vertices = weld_vertices(mesh, options.weld_tolerance);  // drops faces that collapsed
+  out.dropped_faces = before - mesh.faces.size();
+  // Zero-area faces with three distinct corners (needles on collinear points) stay: they are
+  // part of the surface's topology, and removing them would open a closed scan.
+  std::size_t zero_area = 0;
   for (const auto& f : mesh.faces) {
     const Vec3& a = mesh.vertices[f[0]];
-    if ((mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).norm() > 0.0) faces.push_back(f);
+    zero_area += (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).squaredNorm() == 0.0;
   }
-  mesh.faces = std::move(faces);
-  out.dropped_faces = before - mesh.faces.size();
-  if (mesh.faces.empty()) throw InputError(source + ": every face is degenerate (zero area)");
+  if (mesh.faces.empty() || zero_area == mesh.faces.size())
+    throw InputError(source + ": every face is degenerate (zero area)");
   if (out.dropped_faces > 0)
-    out.warnings.push_back(std::to_string(out.dropped_faces) + " degenerate faces removed");
+    out.warnings.push_back(std::to_string(out.dropped_faces) + " faces collapsed by the vertex weld were removed");
+  if (zero_area > 0) out.warnings.push_back(std::to_string(zero_area) + " zero-area faces");
 
   std::string up = options.up;
   if (up == "auto") {

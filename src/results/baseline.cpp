@@ -138,6 +138,15 @@ CheckReport check_against_baseline(const Baseline& baseline, const std::vector<S
     }
     report.rows.push_back(row);
   }
+  // Timings measured in this run are shown too (baselines do not hold them).
+  for (const auto& s : measured) {
+    const MetricInfo* info = find_metric(s.metric);
+    if (!info || !info->timing) continue;
+    bool listed = false;
+    for (const auto& r : report.rows) listed |= r.key == s.key();
+    if (!listed)
+      report.rows.push_back({s.key(), s.metric, std::numeric_limits<double>::quiet_NaN(), s.value, 0.0, Verdict::kTiming});
+  }
   return report;
 }
 

@@ -30,8 +30,8 @@ const std::vector<MetricInfo>& metric_registry() {
        "|mesh volume - analytic volume| / analytic volume, after the file round trip"},
       {"area_error_pct", "%", Better::kLower, false, 0.01, "|mesh area - analytic area| / analytic area"},
       {"watertight", "", Better::kHigher, false, 0.0, "fraction of meshes closed and edge-manifold after welding"},
-      {"width_error_mm", "mm", Better::kLower, false, 0.01,
-       "|minimum horizontal width - ground-truth graspable width| for solid objects"},
+      {"extent_error_mm", "mm", Better::kLower, false, 0.01,
+       "largest |bounding-box extent - manifest extent| after normalization"},
       {"volume_ml", "ml", Better::kNeither, false, 0.01, "enclosed volume"},
       {"area_cm2", "cm2", Better::kNeither, false, 0.01, "surface area"},
       // Run health.

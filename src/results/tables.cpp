@@ -11,7 +11,8 @@ namespace {
 std::string cell_text(const Json* v) {
   if (!v || v->is_null()) return "";
   if (v->is_bool()) return v->as_bool() ? "true" : "false";
-  if (v->is_number()) return std::isfinite(v->as_number()) ? fmt::format("{}", v->as_number()) : "";
+  // Nine significant digits: float32 mesh coordinates print without noise digits.
+  if (v->is_number()) return std::isfinite(v->as_number()) ? fmt::format("{:.9g}", v->as_number()) : "";
   if (v->is_string()) return v->as_string();
   return v->dump(0);
 }

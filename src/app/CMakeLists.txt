@@ -1,0 +1,8 @@
+symgrasp_module(app
+  SOURCES context.cpp objects.cpp runner.cpp registry.cpp commands.cpp experiment_dataset.cpp
+  PUBLIC symgrasp::core symgrasp::io symgrasp::results
+  PRIVATE TBB::tbb fmt::fmt spdlog::spdlog)
+
+add_executable(bench main.cpp)
+target_link_libraries(bench PRIVATE symgrasp::app CLI11::CLI11 fmt::fmt spdlog::spdlog)
+set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

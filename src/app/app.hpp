@@ -1,0 +1,109 @@
+// symgrasp app: the `bench` verbs (run, list, check) and the experiment registry. This module only
+// wires the others together: configs and datasets from io, algorithms from their modules,
+// records and files from results.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/core.hpp"
+#include "io/io.hpp"
+#include "results/results.hpp"
+
+namespace symgrasp::app {
+
+namespace fs = std::filesystem;
+
+/// Options of `bench run`; unset optionals fall back to the config, then to defaults.
+struct RunOptions {
+  fs::path config;
+  std::optional<fs::path> out;          ///< default results/<config name>/
+  std::optional<int> threads;           ///< default config `threads`, 0 = all cores
+  std::optional<std::uint64_t> seed;    ///< default config `seed`
+  std::optional<fs::path> meshes;       ///< YCB folder, overrides config and $SYMGRASP_MESHES
+};
+
+/// An object ready for trials: its spec and its mesh in the object frame.
+struct LoadedObject {
+  io::ObjectSpec spec;
+  io::NormalizedMesh mesh;
+  double load_ms = 0.0;  ///< import + normalization time
+};
+
+/// One unit of work of an experiment: an object at a location, repeated `trial` times.
+struct TrialSpec {
+  std::size_t object = 0;  ///< index into ExperimentContext::objects
+  std::string location;    ///< table location name, or "-" where none applies
+  int trial = 0;
+};
+
+/// Everything an experiment may use while it runs, and where it leaves its results.
+class ExperimentContext {
+ public:
+  ExperimentContext(io::ConfigSection config, std::string name, std::string experiment, fs::path out_dir,
+                    std::uint64_t seed, int threads);
+
+  const io::ConfigSection& config() const { return config_; }
+  const std::string& name() const { return name_; }
+  const std::string& experiment() const { return experiment_; }
+  const fs::path& out_dir() const { return out_dir_; }
+  std::uint64_t seed() const { return seed_; }
+  int threads() const { return threads_; }
+
+  std::vector<LoadedObject> objects;
+  std::vector<std::string> locations;  ///< from config `locations`
+  int trials = 1;                      ///< from config `trials`
+
+  /// The random stream of one (object, location, trial, stage).
+  RandomStream stream(const TrialSpec& t, const std::string& stage) const;
+  /// Every object × location × trial, in a fixed order.
+  std::vector<TrialSpec> all_trials() const;
+  /// Runs `body` for every trial on up to threads() threads; records come back in trial order.
+  /// A body that throws yields a record with status "failed" and the exception's message.
+  void run_trials(const std::vector<TrialSpec>& trials,
+                  const std::function<results::TrialRecord(const TrialSpec&)>& body);
+
+  std::vector<results::TrialRecord> records;
+  std::vector<results::SummaryEntry> summaries;
+  /// Writes `content` to out_dir()/`file` atomically and remembers it for the run's listing.
+  void write_output(const std::string& file, const std::string& content);
+  const std::vector<std::string>& outputs() const { return outputs_; }
+
+ private:
+  io::ConfigSection config_;
+  std::string name_, experiment_;
+  fs::path out_dir_;
+  std::uint64_t seed_;
+  int threads_;
+  std::vector<std::string> outputs_;
+};
+
+/// An experiment: reads its own config keys (before trials start), runs, fills records,
+/// summaries and its tables.
+struct Experiment {
+  std::string name;
+  std::string description;
+  bool uses_locations = true;  ///< reads `locations` and `trials`; otherwise one trial per object
+  /// Reads the experiment's config keys; called before objects load, so that every config error
+  /// is reported before any work. Returns the work as a closure over what it read.
+  std::function<std::function<void(ExperimentContext&)>(const io::ConfigSection&)> prepare;
+};
+
+const std::vector<Experiment>& experiments();
+
+/// The objects a config names (`objects`, `dataset`, `datasets`), with datasets resolved.
+std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const std::optional<fs::path>& meshes);
+
+/// `bench run`: returns the exit code (0 ok, 1 internal error, 2 bad input).
+int run_command(const RunOptions& options);
+/// `bench list WHAT` (all, experiments, datasets, objects, locations, metrics).
+int list_command(const std::string& what, const std::optional<fs::path>& meshes);
+/// `bench check`: compares results with a baseline; 3 on a regression. With `update`, writes the
+/// baseline from the results instead (keeping the tolerances of an existing baseline).
+int check_command(const fs::path& baseline, const fs::path& results, bool update, const std::string& reason);
+
+}  // namespace symgrasp::app

@@ -1,0 +1,10 @@
+// Internal: one factory per experiment, collected by experiments() (registry.cpp).
+#pragma once
+
+#include "app/app.hpp"
+
+namespace symgrasp::app {
+
+Experiment dataset_experiment();
+
+}  // namespace symgrasp::app

@@ -1,0 +1,69 @@
+// bench: the symgrasp command line. It parses options and hands them to the app module.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <fmt/format.h>
+
+#include "app/app.hpp"
+
+int main(int argc, char** argv) {
+  using namespace symgrasp;
+  spdlog::set_default_logger(spdlog::stderr_color_mt("bench"));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+
+  const BuildInfo& build = build_info();
+  CLI::App cli{"symgrasp bench: shape completion and grasp planning from single depth views "
+               "(reproduces Huamán Quispe et al., ICRA 2015)"};
+  cli.set_version_flag("--version", fmt::format("symgrasp {} (revision {})", build.version, build.revision));
+  cli.require_subcommand(1);
+  cli.fallthrough();  // global flags (-q) are accepted after the verb too
+  bool quiet = false;
+  cli.add_flag("-q,--quiet", quiet, "only warnings and errors on stderr");
+
+  app::RunOptions run;
+  std::string out, meshes;
+  int threads = -1;
+  long long seed = -1;
+  auto* run_cmd = cli.add_subcommand("run", "run the experiment a config file describes");
+  run_cmd->add_option("-c,--config", run.config, "experiment config (YAML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("-o,--out", out, "output folder (default results/<config name>/)");
+  run_cmd->add_option("-j,--threads", threads, "worker threads (default: config `threads`, 0 = all cores)")
+      ->check(CLI::Range(0, 4096));
+  run_cmd->add_option("-s,--seed", seed, "seed of every random stream (default: config `seed`)")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--meshes", meshes, "folder with MANIFEST.yaml of the YCB meshes (default $SYMGRASP_MESHES, "
+                                          "else ../shared/meshes)");
+
+  std::string what = "all", list_meshes;
+  auto* list_cmd = cli.add_subcommand("list", "list experiments, datasets, objects, locations and metrics");
+  list_cmd->add_option("what", what, "all | experiments | datasets | objects | locations | metrics");
+  list_cmd->add_option("--meshes", list_meshes, "folder with MANIFEST.yaml of the YCB meshes");
+
+  std::string baseline, results_file, reason = "baseline written by bench check --update";
+  bool update = false;
+  auto* check_cmd = cli.add_subcommand("check", "compare a run's summaries with a committed baseline (exit 3 on a regression)");
+  check_cmd->add_option("-b,--baseline", baseline, "baseline file, e.g. results/baseline/ci-dataset.json")->required();
+  check_cmd->add_option("-r,--results", results_file, "results.json of the run to check")->required()->check(CLI::ExistingFile);
+  check_cmd->add_flag("--update", update, "write the baseline from the results instead of checking (keeps tolerances)");
+  check_cmd->add_option("--reason", reason, "why the baseline changes (stored in the file)");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = cli.exit(e);
+    return rc == 0 ? 0 : int(ExitCode::kBadInput);
+  }
+  if (quiet) spdlog::set_level(spdlog::level::warn);
+
+  if (*run_cmd) {
+    if (!out.empty()) run.out = out;
+    if (threads >= 0) run.threads = threads;
+    if (seed >= 0) run.seed = std::uint64_t(seed);
+    if (!meshes.empty()) run.meshes = meshes;
+    return app::run_command(run);
+  }
+  if (*list_cmd) return app::list_command(what, list_meshes.empty() ? std::nullopt : std::optional<std::filesystem::path>(list_meshes));
+  if (*check_cmd) return app::check_command(baseline, results_file, update, reason);
+  return int(ExitCode::kInternal);
+}

@@ -1,0 +1,99 @@
+// Resolving a config's `objects` list against the datasets.
+#include <fmt/format.h>
+
+#include "app/app.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+std::vector<io::ObjectSpec> dataset_objects(const std::string& name, const io::DatasetPaths& paths) {
+  if (name == "household") return io::load_household_dataset(paths.household_manifest);
+  if (name == "ycb") return io::load_ycb_dataset(paths.ycb_folder);
+  throw InputError("unknown dataset '" + name + "' (expected household or ycb)");
+}
+
+io::ObjectSpec object_from_mapping(const io::ConfigSection& item) {
+  io::ObjectSpec spec;
+  spec.dataset = "file";
+  spec.name = item.required_string("name", "object name for tables and file names");
+  spec.mesh_path = item.file_path("mesh", "", "mesh file, relative to the config file");
+  if (spec.mesh_path.empty()) item.fail("mesh", "is required for an object given by its mesh");
+  std::error_code ec;
+  if (!fs::exists(spec.mesh_path, ec)) item.fail("mesh", "file not found: " + spec.mesh_path.string());
+  try {
+    spec.import.units = io::parse_length_unit(item.string("units", "auto", "mm | cm | m | auto", {"auto", "mm", "cm", "m"}));
+  } catch (const InputError& e) {
+    item.fail("units", e.what());
+  }
+  spec.import.up = item.string("up", "auto", "file axis that points up; auto = y for glTF/Collada, z otherwise",
+                               {"auto", "x", "y", "z", "-x", "-y", "-z"});
+  spec.import.scale_to_max_extent =
+      item.number("scale_to", 0.0, "rescale so that the largest extent is this many metres (0: keep)", 0.0, 5.0);
+  spec.truth.category = item.string("category", "unknown", "rotational | linear | irregular | unknown",
+                                    {"rotational", "linear", "irregular", "unknown"});
+  spec.truth.graspable_width = item.number("graspable_width", std::nan(""), "graspable width in metres, if known", 0.0, 1.0);
+  spec.description = item.string("description", "", "free text");
+  spec.shape_kind = "mesh";
+  return spec;
+}
+
+}  // namespace
+
+std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const std::optional<fs::path>& meshes) {
+  io::DatasetPaths paths = io::DatasetPaths::defaults();
+  const io::ConfigSection ds = config.section("datasets", "where the datasets live");
+  if (ds.has("household")) paths.household_manifest = ds.file_path("household", "", "household dataset manifest");
+  else (void)ds.file_path("household", "", "household dataset manifest (default datasets/household.yaml)");
+  if (ds.has("ycb")) paths.ycb_folder = ds.file_path("ycb", "", "folder holding MANIFEST.yaml");
+  else (void)ds.file_path("ycb", "", "folder holding MANIFEST.yaml (default $SYMGRASP_MESHES, else ../shared/meshes)");
+  if (meshes) paths.ycb_folder = *meshes;
+  const std::string default_dataset = config.string("dataset", "household",
+      "dataset of objects named without a dataset/ prefix", {"household", "ycb"});
+
+  std::map<std::string, std::vector<io::ObjectSpec>> cache;
+  auto dataset = [&](const std::string& name) -> const std::vector<io::ObjectSpec>& {
+    auto it = cache.find(name);
+    if (it == cache.end()) it = cache.emplace(name, dataset_objects(name, paths)).first;
+    return it->second;
+  };
+
+  std::vector<io::ObjectSpec> out;
+  const auto items = config.list("objects", "objects to use: names, dataset/name, dataset/* or {name, mesh, ...}");
+  if (!config.has("objects")) return dataset(default_dataset);
+  if (items.empty()) config.fail("objects", "the list is empty");
+  for (const auto& item : items) {
+    if (!item.scalar()) {
+      out.push_back(object_from_mapping(item));
+      continue;
+    }
+    const std::string ref = *item.scalar();
+    const auto slash = ref.find('/');
+    const std::string ds_name = slash == std::string::npos ? default_dataset : ref.substr(0, slash);
+    const std::string obj = slash == std::string::npos ? ref : ref.substr(slash + 1);
+    const std::vector<io::ObjectSpec>* objects = nullptr;
+    try {
+      objects = &dataset(ds_name);
+    } catch (const InputError& e) {
+      item.fail("", e.what());
+    }
+    if (obj == "*") {
+      out.insert(out.end(), objects->begin(), objects->end());
+      continue;
+    }
+    bool found = false;
+    for (const auto& o : *objects)
+      if (o.name == obj) { out.push_back(o); found = true; }
+    if (!found) {
+      std::string names;
+      for (const auto& o : *objects) names += (names.empty() ? "" : ", ") + o.name;
+      item.fail("", fmt::format("no object '{}' in dataset '{}' (it has: {})", obj, ds_name, names));
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (out[i].full_name() == out[j].full_name())
+        config.fail("objects", "'" + out[i].full_name() + "' is listed twice");
+  return out;
+}
+
+}  // namespace symgrasp::app

@@ -1,0 +1,104 @@
+// `bench run`: config -> objects -> experiment -> results.json + tables. Input errors abort
+// before any work with exit code 2; failures inside trials become rows.
+#include <spdlog/spdlog.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <fmt/format.h>
+
+#include "app/app.hpp"
+
+namespace symgrasp::app {
+
+int run_command(const RunOptions& options) {
+  try {
+    const Stopwatch wall;
+    const io::ConfigSection config = io::ConfigSection::load_file(options.config);
+    const std::string name = config.string("name", options.config.stem().string(),
+                                           "run name: default output folder results/<name>/ (default: file stem)");
+    std::vector<std::string> names;
+    for (const auto& e : experiments()) names.push_back(e.name);
+    const std::string experiment_name = config.required_string("experiment", "which experiment runs", names);
+    const Experiment& experiment = *std::find_if(experiments().begin(), experiments().end(),
+                                                 [&](const Experiment& e) { return e.name == experiment_name; });
+    const long config_seed = config.integer("seed", 1, "seed of every random stream", 0, std::numeric_limits<long>::max());
+    const std::uint64_t seed = options.seed ? *options.seed : std::uint64_t(config_seed);
+    const long config_threads = config.integer("threads", 0, "worker threads for trials; 0 = all cores", 0, 4096);
+    int threads = options.threads ? *options.threads : int(config_threads);
+    if (threads <= 0) threads = tbb::info::default_concurrency();
+
+    std::vector<std::string> locations{"-"};
+    int trials = 1;
+    if (experiment.uses_locations) {
+      locations = config.strings("locations", {"C3"}, "table locations: grid cells A1..D5 or placements P1..P5");
+      for (const auto& l : locations) {
+        try {
+          (void)table_location(l);
+        } catch (const InputError& e) {
+          config.fail("locations", e.what());
+        }
+      }
+      trials = int(config.integer("trials", 1, "trials per object and location", 1, 1000000));
+    }
+    auto work = experiment.prepare(config);
+    std::vector<io::ObjectSpec> specs = resolve_objects(config, options.meshes);
+    config.check_no_unknown_keys();
+
+    const fs::path out_dir = options.out ? *options.out : fs::path("results") / name;
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec) throw InputError(out_dir.string() + ": cannot create the output folder: " + ec.message());
+    spdlog::info("run '{}': experiment {}, {} objects, seed {}, {} threads -> {}", name, experiment_name,
+                 specs.size(), seed, threads, out_dir.string());
+
+    ExperimentContext ctx(config, name, experiment_name, out_dir, seed, threads);
+    ctx.locations = locations;
+    ctx.trials = trials;
+    ctx.objects.resize(specs.size());
+    // Every mesh loads before any trial: a broken file is bad input (exit 2), not a failed row.
+    std::vector<std::string> errors(specs.size());
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t(0), specs.size(), [&](std::size_t i) {
+        try {
+          LoadedObject& o = ctx.objects[i];
+          o.spec = specs[i];
+          const Stopwatch load;
+          o.mesh = io::load_object_mesh(o.spec, out_dir / "meshes");
+          o.load_ms = load.elapsed_ms();
+        } catch (const std::exception& e) {
+          errors[i] = e.what();
+        }
+      });
+    });
+    for (const auto& e : errors)
+      if (!e.empty()) throw InputError(e);
+
+    work(ctx);
+
+    std::size_t failed = 0;
+    for (const auto& r : ctx.records) failed += r.status == "failed";
+    ctx.summaries.push_back({"all", "failed_trials", "value", double(failed), ctx.records.size()});
+    ctx.summaries.push_back({"all", "ok_fraction", "value",
+                             ctx.records.empty() ? 0.0 : double(ctx.records.size() - failed) / double(ctx.records.size()),
+                             ctx.records.size()});
+    results::RunInfo run{name, experiment_name, options.config.string(), config.to_json(), seed, threads, wall.elapsed_ms()};
+    ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
+    ctx.write_output("results.json", results::make_results_json(run, ctx.records, ctx.summaries).dump() + "\n");
+    for (const auto& r : ctx.records)
+      if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.get("object")->as_string(),
+                                              r.get("location")->as_string(), r.number("trial"), r.reason);
+    spdlog::info("{} trials, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), failed, run.wall_ms,
+                 fmt::join(ctx.outputs(), ", "));
+    return int(ExitCode::kOk);
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
+    return int(ExitCode::kBadInput);
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", e.what());
+    return int(ExitCode::kInternal);
+  }
+}
+
+}  // namespace symgrasp::app

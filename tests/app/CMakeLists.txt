@@ -1,0 +1,14 @@
+symgrasp_test(test_cli SOURCES test_cli.cpp LIBS symgrasp::results)
+target_compile_definitions(test_cli PRIVATE SYMGRASP_BENCH_EXE="$<TARGET_FILE:bench>")
+add_dependencies(test_cli bench)
+
+# Every benchmarks/ci-*.yaml runs end to end and is checked against results/baseline/<name>.json.
+file(GLOB ci_configs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/benchmarks/ci-*.yaml")
+foreach(config ${ci_configs})
+  get_filename_component(name ${config} NAME_WE)
+  add_test(NAME regression.${name}
+           COMMAND ${CMAKE_COMMAND} -E env SYMGRASP_MESHES=${SYMGRASP_SHARED_MESHES}
+                   bash ${PROJECT_SOURCE_DIR}/tests/app/run_ci_config.sh $<TARGET_FILE:bench> ${config}
+                   ${PROJECT_SOURCE_DIR}/results/baseline/${name}.json ${CMAKE_BINARY_DIR}/ci-results/${name})
+  set_tests_properties(regression.${name} PROPERTIES TIMEOUT 900)
+endforeach()

@@ -1,0 +1,175 @@
+// End-to-end tests of the bench command line: exit codes and the messages users see.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "results/results.hpp"
+
+namespace fs = std::filesystem;
+using symgrasp::results::Json;
+
+namespace {
+
+struct BenchRun {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("symgrasp_test_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+BenchRun bench(const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / ("symgrasp_cli_" + std::to_string(::getpid()) + ".log");
+  const std::string cmd = std::string("cd ") + SYMGRASP_SOURCE_DIR + " && " + SYMGRASP_BENCH_EXE + " " + args +
+                          " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+fs::path write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The CSV without its timing column, for comparing runs.
+std::string csv_without(const std::string& csv, const std::string& column) {
+  std::stringstream in(csv), out;
+  std::string line;
+  int drop = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (drop < 0)
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i] == column) drop = int(i);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (int(i) != drop) out << cells[i] << ',';
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelpOnEveryVerb) {
+  const BenchRun v = bench("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("symgrasp "), std::string::npos) << v.output;
+  for (const char* verb : {"run", "list", "check"}) {
+    const BenchRun h = bench(std::string(verb) + " --help");
+    EXPECT_EQ(h.code, 0) << verb;
+    EXPECT_NE(h.output.find("Usage"), std::string::npos) << h.output;
+  }
+  EXPECT_EQ(bench("frobnicate").code, 2);
+}
+
+TEST(Cli, ListShowsExperimentsDatasetsObjectsAndLocations) {
+  const BenchRun r = bench("list");
+  EXPECT_EQ(r.code, 0) << r.output;
+  for (const char* s : {"dataset", "household", "soda_can", "toilet_paper_roll", "C3", "P5", "accuracy_mm"})
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+  EXPECT_EQ(bench("list nonsense").code, 2);
+}
+
+TEST(Cli, UnknownKeyIsExit2WithFileLineColumn) {
+  const fs::path d = scratch("unknown");
+  const fs::path c = write(d / "c.yaml", "experiment: dataset\nobjects: [soda_can]\nseeed: 3\n");
+  const BenchRun r = bench("run --config " + c.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(c.string() + ":3:1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("seeed"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out" / "results.json"));  // nothing ran
+}
+
+TEST(Cli, WrongTypeIsExit2WithFileLineColumn) {
+  const fs::path d = scratch("type");
+  const fs::path c = write(d / "c.yaml", "experiment: dataset\nseed: many\n");
+  const BenchRun r = bench("run --config " + c.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(c.string() + ":2:1: key 'seed'"), std::string::npos) << r.output;
+  const fs::path e = write(d / "e.yaml", "experiment: nonsense\n");
+  const BenchRun r2 = bench("run --config " + e.string());
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.output.find("not one of: dataset"), std::string::npos) << r2.output;
+}
+
+TEST(Cli, MissingAndCorruptMeshesAreExit2NamingTheFile) {
+  const fs::path d = scratch("mesh");
+  const fs::path c = write(d / "c.yaml", "experiment: dataset\nobjects:\n  - {name: cup, mesh: nowhere/cup.obj}\n");
+  BenchRun r = bench("run --config " + c.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("cup.obj"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(c.string() + ":3:"), std::string::npos) << r.output;
+
+  write(d / "corrupt.obj", "v 0 0 0\nv 1 0 garbage\nf 1 2 9\n\x7f\x45\x4c\x46");
+  const fs::path c2 = write(d / "c2.yaml", "experiment: dataset\nobjects:\n  - {name: bad, mesh: corrupt.obj, units: m}\n");
+  r = bench("run --config " + c2.string() + " --out " + (d / "out2").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find((d / "corrupt.obj").string()), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunWritesTablesAndIsIdenticalAcrossThreadCounts) {
+  const fs::path d = scratch("determinism");
+  const fs::path c = write(d / "c.yaml", "experiment: dataset\nobjects: [household/*]\n");
+  ASSERT_EQ(bench("run --config " + c.string() + " --threads 1 --out " + (d / "one").string()).code, 0);
+  ASSERT_EQ(bench("run --config " + c.string() + " --threads 2 --out " + (d / "two").string()).code, 0);
+  for (const char* f : {"results.json", "dataset.csv", "dataset.md"}) EXPECT_TRUE(fs::exists(d / "one" / f)) << f;
+  EXPECT_EQ(csv_without(read(d / "one" / "dataset.csv"), "load_ms"), csv_without(read(d / "two" / "dataset.csv"), "load_ms"));
+  const Json doc = Json::parse_file(d / "one" / "results.json");
+  EXPECT_EQ(doc.find("schema_version")->as_number(), symgrasp::results::kResultsSchemaVersion);
+  EXPECT_EQ(doc.find("records")->as_array().size(), 14u);
+  EXPECT_EQ(doc.find("config")->find("experiment")->as_string(), "dataset");
+}
+
+TEST(Cli, CheckExits3PastToleranceAnd0Within) {
+  const fs::path d = scratch("check");
+  const fs::path c = write(d / "c.yaml", "experiment: dataset\nobjects: [soda_can, raisins_box]\n");
+  ASSERT_EQ(bench("run --config " + c.string() + " --out " + (d / "out").string()).code, 0);
+  const fs::path results = d / "out" / "results.json", baseline = d / "baseline.json";
+  ASSERT_EQ(bench("check --update --baseline " + baseline.string() + " --results " + results.string()).code, 0);
+  BenchRun r = bench("check --baseline " + baseline.string() + " --results " + results.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+
+  // Perturb the baseline's soda-can volume (a two-sided metric) past and within its tolerance.
+  auto perturbed = [&](double delta_in_tolerances) {
+    Json doc = Json::parse_file(baseline);
+    for (Json& m : doc["metrics"].as_array())
+      if (m.find("key")->as_string() == "household/soda_can/volume_ml/value")
+        m["value"] = m.find("value")->as_number() + delta_in_tolerances * m.find("tolerance")->as_number();
+    const fs::path p = d / "perturbed.json";
+    symgrasp::write_file_atomic(p.string(), doc.dump());
+    return bench("check --baseline " + p.string() + " --results " + results.string());
+  };
+  r = perturbed(2.0);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("REGRESSED"), std::string::npos) << r.output;
+  EXPECT_EQ(perturbed(0.5).code, 0);
+
+  // A lower-is-better metric whose baseline was worse: passes, flagged as an improvement.
+  Json doc = Json::parse_file(baseline);
+  for (Json& m : doc["metrics"].as_array())
+    if (m.find("key")->as_string() == "all/volume_error_pct/max") m["value"] = 50.0;
+  symgrasp::write_file_atomic((d / "worse.json").string(), doc.dump());
+  r = bench("check --baseline " + (d / "worse.json").string() + " --results " + results.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("improved: update the baseline"), std::string::npos) << r.output;
+}
