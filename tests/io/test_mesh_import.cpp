@@ -146,6 +146,39 @@ TEST(MeshImport, ZUpColladaComesOutZUp) {
   EXPECT_TRUE(mesh_topology(n.mesh).watertight());
 }
 
+TEST(MeshImport, StlPlyAndOffLoadTheSameClosedBox) {
+  // One box in three more formats, written by hand: each must load closed with the same volume.
+  const fs::path d = temp_dir("formats");
+  const Mesh box = offset_box(1.0);
+  std::string stl = "solid box\n", ply, off;
+  for (const auto& f : box.faces) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& v = box.vertices[f[k]];
+      stl += "vertex " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+    }
+    stl += "endloop\nendfacet\n";
+  }
+  stl += "endsolid box\n";
+  std::string verts, faces;
+  for (const Vec3& v : box.vertices) verts += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : box.faces) faces += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  ply = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(box.vertices.size()) +
+        "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(box.faces.size()) +
+        "\nproperty list uchar int vertex_indices\nend_header\n" + verts + faces;
+  off = "OFF\n" + std::to_string(box.vertices.size()) + " " + std::to_string(box.faces.size()) + " 0\n" + verts + faces;
+  write_text(d / "box.stl", stl);
+  write_text(d / "box.ply", ply);
+  write_text(d / "box.off", off);
+  io::MeshImportOptions opts;
+  opts.units = io::LengthUnit::kMetre;
+  for (const char* name : {"box.stl", "box.ply", "box.off"}) {
+    const auto m = io::load_mesh(d / name, opts);
+    EXPECT_TRUE(mesh_topology(m.mesh).watertight()) << name;  // STL has no shared vertices: the weld makes it so
+    EXPECT_NEAR(signed_volume(m.mesh), 0.02 * 0.1 * 0.04, 1e-9) << name;
+  }
+}
+
 TEST(MeshImport, BrokenFilesAreRefusedNamingTheFile) {
   const fs::path d = temp_dir("broken");
   auto expect_error = [](const fs::path& p, const std::string& fragment) {
