@@ -83,7 +83,7 @@ int run_command(const RunOptions& options) {
     ctx.summaries.push_back({"all", "ok_fraction", "value",
                              ctx.records.empty() ? 0.0 : double(ctx.records.size() - failed) / double(ctx.records.size()),
                              ctx.records.size()});
-    results::RunInfo run{name, experiment_name, options.config.string(), config.to_json(), seed, threads, wall.elapsed_ms()};
+    results::RunInfo run{name, experiment_name, options.config.string(), config.text(), seed, threads, wall.elapsed_ms()};
     ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
     ctx.write_output("results.json", results::make_results_json(run, ctx.records, ctx.summaries).dump() + "\n");
     for (const auto& r : ctx.records)

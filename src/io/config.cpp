@@ -18,6 +18,7 @@ namespace symgrasp::io {
 struct ConfigSection::State {
   fs::path file;
   std::string source;  // file name, or the name given to load_string
+  std::string text;    // the YAML as read
   YAML::Node root;
   std::set<std::string> consumed;
   std::vector<KeyDoc> docs;
@@ -70,66 +71,6 @@ std::string describe(const YAML::Node& n) {
   }
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20) out += fmt::format("\\u{:04x}", c);
-        else out += char(c);
-    }
-  }
-  return out + "\"";
-}
-
-bool plain_scalar_is_number(const std::string& s) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && s.find_first_of("xXnN") == std::string::npos;
-}
-
-void to_json_text(const YAML::Node& n, std::string& out) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map: {
-      out += "{";
-      bool first = true;
-      for (const auto& kv : n) {
-        if (!first) out += ", ";
-        first = false;
-        out += json_escape(kv.first.Scalar()) + ": ";
-        to_json_text(kv.second, out);
-      }
-      out += "}";
-      break;
-    }
-    case YAML::NodeType::Sequence: {
-      out += "[";
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        if (i) out += ", ";
-        to_json_text(n[i], out);
-      }
-      out += "]";
-      break;
-    }
-    case YAML::NodeType::Scalar: {
-      const std::string& s = n.Scalar();
-      if (n.Tag() == "!") out += json_escape(s);  // quoted in the file: a string
-      else if (s == "true" || s == "false") out += s;
-      else if (s == "null" || s == "~") out += "null";
-      else if (plain_scalar_is_number(s)) out += s;
-      else out += json_escape(s);
-      break;
-    }
-    default: out += "null";
-  }
-}
-
 }  // namespace
 
 ConfigSection::ConfigSection(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -143,6 +84,7 @@ ConfigSection::~ConfigSection() = default;
 ConfigSection ConfigSection::load_string(const std::string& text, const std::string& source) {
   auto state = std::make_shared<State>();
   state->source = source;
+  state->text = text;
   try {
     state->root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -410,10 +352,6 @@ void ConfigSection::check_no_unknown_keys() const {
 
 std::vector<KeyDoc> ConfigSection::documented_keys() const { return impl_->state->docs; }
 
-std::string ConfigSection::to_json() const {
-  std::string out;
-  to_json_text(impl_->state->root, out);
-  return out;
-}
+const std::string& ConfigSection::text() const { return impl_->state->text; }
 
 }  // namespace symgrasp::io

@@ -137,8 +137,8 @@ class ConfigSection {
   void check_no_unknown_keys() const;
   /// Keys documented so far, in reading order.
   std::vector<KeyDoc> documented_keys() const;
-  /// The whole file as JSON text (for the config echo in results.json).
-  std::string to_json() const;
+  /// The YAML text as read (echoed into results.json).
+  const std::string& text() const;
 
  private:
   struct State;

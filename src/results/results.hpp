@@ -142,7 +142,7 @@ struct RunInfo {
   std::string name;         ///< config name (default: the file's stem)
   std::string experiment;
   std::string config_path;
-  std::string config_json;  ///< the config file as JSON (echo)
+  std::string config_text;  ///< the config file's YAML, echoed into results.json as JSON
   std::uint64_t seed = 0;
   int threads = 1;
   double wall_ms = 0.0;

@@ -17,7 +17,7 @@ Json make_results_json(const RunInfo& run, const std::vector<TrialRecord>& recor
   doc["run"] = Json(Json::Object{{"name", run.name}, {"experiment", run.experiment}, {"config", run.config_path},
                                  {"seed", static_cast<double>(run.seed)}, {"threads", run.threads},
                                  {"wall_ms", run.wall_ms}});
-  doc["config"] = run.config_json.empty() ? Json() : Json::parse(run.config_json, run.config_path);
+  doc["config"] = run.config_text.empty() ? Json() : Json::parse(run.config_text, run.config_path);  // YAML is read as JSON
   std::size_t ok = 0, failed = 0, skipped = 0;
   for (const auto& r : records) {
     if (r.status == "ok") ++ok;

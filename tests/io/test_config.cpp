@@ -76,7 +76,7 @@ TEST(Config, ListItemsAreCheckedForUnknownKeysToo) {
   EXPECT_NE(msg.find("t.yaml:3:"), std::string::npos) << msg;
 }
 
-TEST(Config, EchoesAsJson) {
-  const auto c = io::ConfigSection::load_string("a: 1\nb: \"2\"\nc: [x, true]\n", "t.yaml");
-  EXPECT_EQ(c.to_json(), R"({"a": 1, "b": "2", "c": ["x", true]})");
+TEST(Config, KeepsItsTextForTheEcho) {
+  const std::string yaml = "a: 1\nb: \"2\"\nc: [x, true]\n";
+  EXPECT_EQ(io::ConfigSection::load_string(yaml, "t.yaml").text(), yaml);
 }

@@ -104,7 +104,8 @@ TEST(YcbDataset, EveryManifestMeshLoadsWithTheManifestSize) {
     // The manifest counts the file's own vertex indices as watertight. Importing splits them
     // along UV seams; welding by position restores exactly that topology wherever no two
     // vertices of the file share a position (some scans have such pinches: left out here).
-    if (o.name != "robosuite_bottle" && !has_coincident_vertices(o.mesh_path))
+    if (o.name != "robosuite_bottle" && !has_coincident_vertices(o.mesh_path)) {
       EXPECT_TRUE(mesh_topology(m.mesh).watertight()) << o.name;
+    }
   }
 }

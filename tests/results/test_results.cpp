@@ -27,6 +27,12 @@ TEST(Json, RoundTripsThroughTheParserKeepingOrderAndTypes) {
   EXPECT_EQ(back.dump(), doc.dump());  // NaN was already written as null
 }
 
+TEST(Json, ReadsYamlConfigsAsJsonWithTheirTypes) {
+  // results.json echoes the config file: quoted scalars stay strings, plain ones are typed.
+  const Json c = Json::parse("a: 1\nb: \"2\"\nc: [x, true]\nd: {e: 2.5}\n", "t.yaml");
+  EXPECT_EQ(c.dump(0), R"({"a":1,"b":"2","c":["x", true],"d":{"e":2.5}})");
+}
+
 TEST(Json, MalformedTextIsAnInputErrorWithPosition) {
   try {
     Json::parse("{\"a\": [1, 2}", "broken.json");
