@@ -255,6 +255,9 @@ class RandomStream {
   double gaussian();                          ///< standard normal (Box–Muller)
   double gaussian(double mean, double stddev) { return mean + stddev * gaussian(); }
   Vec3 unit_vector();                         ///< uniform on the sphere
+  /// An independent stream derived from this stream's key and `index` (not its position):
+  /// lets parallel loops draw per row or per item and stay identical whatever the threads.
+  RandomStream substream(std::uint64_t index) const;
 
  private:
   std::array<std::uint32_t, 2> key_;

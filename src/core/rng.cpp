@@ -108,6 +108,18 @@ double RandomStream::gaussian() {
   return r * std::cos(a);
 }
 
+RandomStream RandomStream::substream(std::uint64_t index) const {
+  RandomStream s = *this;
+  std::uint64_t lo = (std::uint64_t(key_[1]) << 32) | key_[0];
+  absorb(lo, index);
+  absorb(s.identity_hi_, index);
+  s.key_ = {std::uint32_t(lo), std::uint32_t(lo >> 32)};
+  s.block_ = 0;
+  s.used_ = 4;
+  s.spare_gaussian_.reset();
+  return s;
+}
+
 Vec3 RandomStream::unit_vector() {
   const double z = uniform(-1.0, 1.0);
   const double a = uniform(0.0, 2.0 * M_PI);

@@ -71,6 +71,17 @@ std::string obj_text(const Mesh& mesh);
 void write_obj(const Mesh& mesh, const fs::path& path);
 
 // ---------------------------------------------------------------------------------------------
+// Clouds and images (cloud_io.cpp, images.cpp), written atomically.
+
+/// Binary little-endian PLY: float x y z, and nx ny nz when the cloud has normals.
+void write_cloud_ply(const Cloud& cloud, const fs::path& path);
+/// 16-bit single-channel PNG of depth in millimetres (0 = no return; saturates at 65.535 m).
+void write_depth_png(const Image<float>& depth_m, const fs::path& path);
+/// Colour-mapped depth PNG (turbo, near = red ... far = blue over [near, far] metres; no return
+/// black). near >= far picks the valid depths' range.
+void write_depth_colormap_png(const Image<float>& depth_m, const fs::path& path, double near = 0, double far = 0);
+
+// ---------------------------------------------------------------------------------------------
 // Strict configuration (config.cpp). A ConfigSection reads one YAML mapping; every read names
 // its default and documentation, and marks the key as known. `check_no_unknown_keys` on the root
 // then reports any key nobody read, with file:line:column. Wrong types and values are InputErrors

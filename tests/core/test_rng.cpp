@@ -87,3 +87,11 @@ TEST(RandomStream, UniformIntIsInRangeAndCoversIt) {
   }
   for (int c : counts) EXPECT_NEAR(c, 10000, 500);  // binomial sd ≈ 93
 }
+
+TEST(RandomStream, SubstreamsDependOnKeyAndIndexOnly) {
+  RandomStream a(key(1)), b(key(1));
+  b.uniform();  // the parent's position does not matter
+  EXPECT_EQ(a.substream(5).next_u64(), b.substream(5).next_u64());
+  EXPECT_NE(a.substream(5).next_u64(), a.substream(6).next_u64());
+  EXPECT_NE(a.substream(5).next_u64(), RandomStream(key(2)).substream(5).next_u64());
+}
