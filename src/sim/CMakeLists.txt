@@ -1,4 +1,4 @@
 symgrasp_module(sim
-  SOURCES scene.cpp raycaster.cpp sensor.cpp
+  SOURCES scene.cpp raycaster.cpp sensor.cpp cut.cpp
   PUBLIC symgrasp::core
-  PRIVATE embree TBB::tbb)
+  PRIVATE symgrasp::eval embree TBB::tbb)

@@ -52,17 +52,18 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
   const int W = K.width, H = K.height;
   const Vec3 eye = camera.world_T_camera.translation();
 
-  // World point and incidence angle of every hit pixel.
-  std::vector<Vec3> points(std::size_t(W) * H, Vec3::Zero());
-  std::vector<float> theta(std::size_t(W) * H, 0.0f);
-  std::vector<Cause> cause(std::size_t(W) * H, Cause::kNoHit);
+  // Incidence angle of every hit pixel (the angle between its ray and the surface normal).
+  const std::size_t N = std::size_t(W) * H;
+  std::vector<float> theta(N, 0.0f);
+  std::vector<Cause> cause(N, Cause::kNoHit);
+  auto world_point = [&](int u, int v) {
+    return Vec3(camera.world_T_camera * K.back_project(u + 0.5, v + 0.5, clean.depth.at(u, v)));
+  };
   tbb::parallel_for(0, H, [&](int v) {
     for (int u = 0; u < W; ++u) {
       const std::size_t i = std::size_t(v) * W + u;
-      const float z = clean.depth.at(u, v);
-      if (clean.object_id.at(u, v) < 0 || !(z > 0)) continue;
-      points[i] = camera.world_T_camera * K.back_project(u + 0.5, v + 0.5, z);
-      const Vec3 to_eye = (eye - points[i]).normalized();
+      if (clean.object_id.at(u, v) < 0 || !(clean.depth.at(u, v) > 0)) continue;
+      const Vec3 to_eye = (eye - world_point(u, v)).normalized();
       const double c = std::clamp(double(clean.normal.at(u, v).cast<double>().dot(to_eye)), -1.0, 1.0);
       theta[i] = float(std::acos(std::abs(c)));
       cause[i] = Cause::kValid;
@@ -71,21 +72,20 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
 
   if (o.shadow) {  // a shadow ray from each hit toward the IR projector
     std::vector<std::size_t> hits;
-    std::vector<Vec3> from, to;
-    const Vec3 projector = camera.projector_position();
-    for (std::size_t i = 0; i < cause.size(); ++i)
-      if (cause[i] == Cause::kValid) {
-        hits.push_back(i);
-        from.push_back(points[i]);
-        to.push_back(projector);
-      }
+    hits.reserve(N);
+    for (std::size_t i = 0; i < N; ++i)
+      if (cause[i] == Cause::kValid) hits.push_back(i);
+    std::vector<Vec3> from(hits.size()), to(hits.size(), camera.projector_position());
+    tbb::parallel_for(std::size_t(0), hits.size(), [&](std::size_t k) {
+      from[k] = world_point(int(hits[k] % W), int(hits[k] / W));
+    });
     const std::vector<char> blocked = caster.occluded(from, to);
     for (std::size_t k = 0; k < hits.size(); ++k)
       if (blocked[k]) cause[hits[k]] = Cause::kShadow;
   }
   if (o.edges) {  // depth discontinuities in the clean render, both sides of the jump
     std::vector<Cause> marked = cause;
-    for (int v = 0; v < H; ++v)
+    tbb::parallel_for(0, H, [&](int v) {
       for (int u = 0; u < W; ++u) {
         const std::size_t i = std::size_t(v) * W + u;
         if (cause[i] != Cause::kValid) continue;
@@ -97,11 +97,12 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
           if (zn <= 0 || std::abs(zn - z) > o.edge_jump) { marked[i] = Cause::kEdge; break; }
         }
       }
+    });
     cause = std::move(marked);
   }
   if (o.grazing) {
     const float limit = float(o.grazing_max_deg * M_PI / 180.0);
-    for (std::size_t i = 0; i < cause.size(); ++i)
+    for (std::size_t i = 0; i < N; ++i)
       if (cause[i] == Cause::kValid && theta[i] > limit) cause[i] = Cause::kGrazing;
   }
 
@@ -110,25 +111,28 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
   const double fb = camera.disparity_focal * camera.baseline;
   // Gaussian part of the disparity noise, px: σ_g = √(σ_z² − Δz²/12) expressed in disparity.
   const double sigma_disparity = std::sqrt(std::max(0.0, std::pow(m.khoshelham_k * fb, 2) - m.subpixel * m.subpixel / 12));
+  const bool disparity = m.model == "disparity", nguyen = m.model == "nguyen";
+  const double theta_cap = std::clamp(o.grazing_max_deg, 0.0, 89.0) * M_PI / 180.0;
   tbb::parallel_for(0, H, [&](int v) {
     RandomStream row = rng.substream(std::uint64_t(v));
     for (int u = 0; u < W; ++u) {
       const std::size_t i = std::size_t(v) * W + u;
       if (cause[i] != Cause::kValid) continue;
       double z = clean.depth.at(u, v);
-      if (m.model == "disparity") {
+      if (disparity) {
         const double d = fb / z + sigma_disparity * row.gaussian();
         const double q = std::round(d / m.subpixel) * m.subpixel;
         z = q > 0 ? fb / q : 0.0;
-      } else if (m.model == "nguyen") {
-        const double sl = expected_lateral_sigma_px(m, theta[i]);
+      } else if (nguyen) {
+        // Nguyen's terms diverge at 90°; past grazing_max_deg the sensor returns nothing anyway.
+        const double sl = expected_lateral_sigma_px(m, std::min(double(theta[i]), theta_cap));
         const int su = int(std::lround(u + sl * row.gaussian())), sv = int(std::lround(v + sl * row.gaussian()));
         double th = theta[i];
         if (clean.depth.contains(su, sv) && cause[std::size_t(sv) * W + su] == Cause::kValid) {
           z = clean.depth.at(su, sv);
           th = theta[std::size_t(sv) * W + su];
         }
-        z += expected_axial_sigma(m, camera, z, th) * row.gaussian();
+        z += expected_axial_sigma(m, camera, z, std::min(th, theta_cap)) * row.gaussian();
       }
       frame.depth.at(u, v) = float(z);
     }
