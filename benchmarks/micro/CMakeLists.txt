@@ -3,3 +3,8 @@
 add_executable(bench_core_eval bench_core_eval.cpp)
 target_link_libraries(bench_core_eval PRIVATE benchmark::benchmark symgrasp::core symgrasp::eval)
 set_target_properties(bench_core_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# Ray casting: the project's caster against a plain rtcIntersect16 loop, and a full simulated frame.
+add_executable(bench_raycast bench_raycast.cpp)
+target_link_libraries(bench_raycast PRIVATE benchmark::benchmark symgrasp::sim symgrasp::io embree TBB::tbb)
+set_target_properties(bench_raycast PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +28,8 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;    ///< default config `seed`
   std::optional<fs::path> meshes;       ///< YCB folder, overrides config and $SYMGRASP_MESHES
 };
+
+class ObjectResolver;
 
 /// An object ready for trials: its spec and its mesh in the object frame.
 struct LoadedObject {
@@ -55,6 +59,7 @@ class ExperimentContext {
   int threads() const { return threads_; }
 
   std::vector<LoadedObject> objects;
+  std::shared_ptr<const ObjectResolver> resolver;  ///< for objects an experiment loads itself (clutter)
   std::vector<std::string> locations;  ///< from config `locations`
   int trials = 1;                      ///< from config `trials`
 
@@ -95,8 +100,24 @@ struct Experiment {
 
 const std::vector<Experiment>& experiments();
 
-/// The objects a config names (`objects`, `dataset`, `datasets`), with datasets resolved.
-std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const std::optional<fs::path>& meshes);
+/// Finds objects by reference ("soda_can", "ycb/013_apple", "household/*") in the datasets a config
+/// names (`dataset`, `datasets`, and the --meshes option). Datasets load once, on first use.
+class ObjectResolver {
+ public:
+  ObjectResolver(const io::ConfigSection& config, const std::optional<fs::path>& meshes);
+  /// The objects a reference names; InputError listing the dataset's objects when none match.
+  std::vector<io::ObjectSpec> resolve(const std::string& reference) const;
+  const std::string& default_dataset() const { return default_dataset_; }
+
+ private:
+  const std::vector<io::ObjectSpec>& dataset(const std::string& name) const;
+  io::DatasetPaths paths_;
+  std::string default_dataset_;
+  mutable std::map<std::string, std::vector<io::ObjectSpec>> cache_;
+};
+
+/// The objects of a config's `objects` list (every object of the default dataset when absent).
+std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const ObjectResolver& resolver);
 
 /// `bench run`: returns the exit code (0 ok, 1 internal error, 2 bad input).
 int run_command(const RunOptions& options);

@@ -6,5 +6,6 @@
 namespace symgrasp::app {
 
 Experiment dataset_experiment();
+Experiment simulate_experiment();
 
 }  // namespace symgrasp::app

@@ -4,11 +4,16 @@
 #include <spdlog/spdlog.h>
 
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include "app/app.hpp"
 
 int main(int argc, char** argv) {
   using namespace symgrasp;
+  // Keep freed frame-sized buffers (depth images, clouds) in the heap instead of returning them to
+  // the kernel: fresh pages fault on every frame (measured: a simulated frame 60 ms -> 11 ms).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   spdlog::set_default_logger(spdlog::stderr_color_mt("bench"));
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
 

@@ -39,54 +39,52 @@ io::ObjectSpec object_from_mapping(const io::ConfigSection& item) {
 
 }  // namespace
 
-std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const std::optional<fs::path>& meshes) {
-  io::DatasetPaths paths = io::DatasetPaths::defaults();
+ObjectResolver::ObjectResolver(const io::ConfigSection& config, const std::optional<fs::path>& meshes)
+    : paths_(io::DatasetPaths::defaults()) {
   const io::ConfigSection ds = config.section("datasets", "where the datasets live");
-  if (ds.has("household")) paths.household_manifest = ds.file_path("household", "", "household dataset manifest");
+  if (ds.has("household")) paths_.household_manifest = ds.file_path("household", "", "household dataset manifest");
   else (void)ds.file_path("household", "", "household dataset manifest (default datasets/household.yaml)");
-  if (ds.has("ycb")) paths.ycb_folder = ds.file_path("ycb", "", "folder holding MANIFEST.yaml");
+  if (ds.has("ycb")) paths_.ycb_folder = ds.file_path("ycb", "", "folder holding MANIFEST.yaml");
   else (void)ds.file_path("ycb", "", "folder holding MANIFEST.yaml (default $SYMGRASP_MESHES, else ../shared/meshes)");
-  if (meshes) paths.ycb_folder = *meshes;
-  const std::string default_dataset = config.string("dataset", "household",
-      "dataset of objects named without a dataset/ prefix", {"household", "ycb"});
+  if (meshes) paths_.ycb_folder = *meshes;
+  default_dataset_ = config.string("dataset", "household", "dataset of objects named without a dataset/ prefix",
+                                   {"household", "ycb"});
+}
 
-  std::map<std::string, std::vector<io::ObjectSpec>> cache;
-  auto dataset = [&](const std::string& name) -> const std::vector<io::ObjectSpec>& {
-    auto it = cache.find(name);
-    if (it == cache.end()) it = cache.emplace(name, dataset_objects(name, paths)).first;
-    return it->second;
-  };
+const std::vector<io::ObjectSpec>& ObjectResolver::dataset(const std::string& name) const {
+  auto it = cache_.find(name);
+  if (it == cache_.end()) it = cache_.emplace(name, dataset_objects(name, paths_)).first;
+  return it->second;
+}
 
+std::vector<io::ObjectSpec> ObjectResolver::resolve(const std::string& ref) const {
+  const auto slash = ref.find('/');
+  const std::string ds_name = slash == std::string::npos ? default_dataset_ : ref.substr(0, slash);
+  const std::string obj = slash == std::string::npos ? ref : ref.substr(slash + 1);
+  const std::vector<io::ObjectSpec>& objects = dataset(ds_name);
+  if (obj == "*") return objects;
+  for (const auto& o : objects)
+    if (o.name == obj) return {o};
+  std::string names;
+  for (const auto& o : objects) names += (names.empty() ? "" : ", ") + o.name;
+  throw InputError(fmt::format("no object '{}' in dataset '{}' (it has: {})", obj, ds_name, names));
+}
+
+std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const ObjectResolver& resolver) {
   std::vector<io::ObjectSpec> out;
   const auto items = config.list("objects", "objects to use: names, dataset/name, dataset/* or {name, mesh, ...}");
-  if (!config.has("objects")) return dataset(default_dataset);
+  if (!config.has("objects")) return resolver.resolve(resolver.default_dataset() + "/*");
   if (items.empty()) config.fail("objects", "the list is empty");
   for (const auto& item : items) {
     if (!item.scalar()) {
       out.push_back(object_from_mapping(item));
       continue;
     }
-    const std::string ref = *item.scalar();
-    const auto slash = ref.find('/');
-    const std::string ds_name = slash == std::string::npos ? default_dataset : ref.substr(0, slash);
-    const std::string obj = slash == std::string::npos ? ref : ref.substr(slash + 1);
-    const std::vector<io::ObjectSpec>* objects = nullptr;
     try {
-      objects = &dataset(ds_name);
+      const auto found = resolver.resolve(*item.scalar());
+      out.insert(out.end(), found.begin(), found.end());
     } catch (const InputError& e) {
       item.fail("", e.what());
-    }
-    if (obj == "*") {
-      out.insert(out.end(), objects->begin(), objects->end());
-      continue;
-    }
-    bool found = false;
-    for (const auto& o : *objects)
-      if (o.name == obj) { out.push_back(o); found = true; }
-    if (!found) {
-      std::string names;
-      for (const auto& o : *objects) names += (names.empty() ? "" : ", ") + o.name;
-      item.fail("", fmt::format("no object '{}' in dataset '{}' (it has: {})", obj, ds_name, names));
     }
   }
   for (std::size_t i = 0; i < out.size(); ++i)

@@ -42,7 +42,8 @@ int run_command(const RunOptions& options) {
       trials = int(config.integer("trials", 1, "trials per object and location", 1, 1000000));
     }
     auto work = experiment.prepare(config);
-    std::vector<io::ObjectSpec> specs = resolve_objects(config, options.meshes);
+    auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
+    std::vector<io::ObjectSpec> specs = resolve_objects(config, *resolver);
     config.check_no_unknown_keys();
 
     const fs::path out_dir = options.out ? *options.out : fs::path("results") / name;
@@ -53,6 +54,7 @@ int run_command(const RunOptions& options) {
                  specs.size(), seed, threads, out_dir.string());
 
     ExperimentContext ctx(config, name, experiment_name, out_dir, seed, threads);
+    ctx.resolver = resolver;
     ctx.locations = locations;
     ctx.trials = trials;
     ctx.objects.resize(specs.size());

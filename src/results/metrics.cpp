@@ -34,12 +34,22 @@ const std::vector<MetricInfo>& metric_registry() {
        "largest |bounding-box extent - manifest extent| after normalization"},
       {"volume_ml", "ml", Better::kNeither, false, 0.01, "enclosed volume"},
       {"area_cm2", "cm2", Better::kNeither, false, 0.01, "surface area"},
+      // Simulated sensor and perception: properties of the simulator, any change is a change.
+      {"valid_pixels", "px", Better::kNeither, false, 0.0, "pixels with a depth return in the frame"},
+      {"object_points", "", Better::kNeither, false, 0.0, "points of the object's cloud after perception"},
+      {"noise_std_mm", "mm", Better::kNeither, false, 0.005,
+       "std of returned minus noiseless depth on the object (kinect), RMS distance to the mesh (cut)"},
+      {"noise_model_mm", "mm", Better::kNeither, false, 0.005, "RMS of the noise model's sigma on the same pixels"},
+      {"table_angle_deg", "deg", Better::kLower, false, 0.01, "angle between the perceived table normal and +z"},
+      {"area_fraction", "", Better::kNeither, false, 0.001, "surface share of a cut view before holes"},
       // Run health.
       {"failed_trials", "", Better::kLower, false, 0.0, "trials that ended with status failed"},
       {"ok_fraction", "", Better::kHigher, false, 0.0, "fraction of trials with status ok"},
       // Timings: reported, never failed.
       {"load_ms", "ms", Better::kLower, true, 0.0, "mesh import and normalization time"},
       {"wall_ms", "ms", Better::kLower, true, 0.0, "wall time of the whole run"},
+      {"sim_ms", "ms", Better::kLower, true, 0.0, "ray casting and sensor effects of one frame (or one cut)"},
+      {"perception_ms", "ms", Better::kLower, true, 0.0, "table, clusters, normals of one frame"},
   };
   return registry;
 }

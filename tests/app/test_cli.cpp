@@ -173,3 +173,39 @@ TEST(Cli, CheckExits3PastToleranceAnd0Within) {
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("improved: update the baseline"), std::string::npos) << r.output;
 }
+
+TEST(Cli, SimulateIsDeterministicAcrossThreadsAndSeedsChangeIt) {
+  const fs::path d = scratch("simulate");
+  const fs::path c = write(d / "c.yaml",
+      "experiment: simulate\nobjects: [soda_can, raisins_box]\nlocations: [C3, B4]\n"
+      "clutter:\n  - {object: household/soup_can, location: D2}\n");
+  ASSERT_EQ(bench("run --config " + c.string() + " --threads 1 --out " + (d / "one").string()).code, 0);
+  ASSERT_EQ(bench("run --config " + c.string() + " --threads 2 --out " + (d / "two").string()).code, 0);
+  ASSERT_EQ(bench("run --config " + c.string() + " --seed 2 --out " + (d / "seed2").string()).code, 0);
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(d / "one" / "clouds")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(read(e.path()), read(d / "two" / "clouds" / name)) << name;   // same seed, other threads
+    EXPECT_NE(read(e.path()), read(d / "seed2" / "clouds" / name)) << name; // other seed
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
+  for (const char* f : {"soda_can_C3_t0_depth.png", "soda_can_C3_t0_depth_color.png"})
+    EXPECT_TRUE(fs::exists(d / "one" / "figures" / f)) << f;
+  // The data PNG: 640 × 480, 16-bit greyscale (IHDR: width, height, bit depth 16, colour type 0).
+  const std::string png = read(d / "one" / "figures" / "soda_can_C3_t0_depth.png");
+  ASSERT_GT(png.size(), 26u);
+  auto be32 = [&](std::size_t at) {
+    return (unsigned char)png[at] << 24 | (unsigned char)png[at + 1] << 16 | (unsigned char)png[at + 2] << 8 | (unsigned char)png[at + 3];
+  };
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(be32(16), 640u);
+  EXPECT_EQ(be32(20), 480u);
+  EXPECT_EQ(int((unsigned char)png[24]), 16);
+  EXPECT_EQ(int((unsigned char)png[25]), 0);
+  EXPECT_EQ(png, read(d / "two" / "figures" / "soda_can_C3_t0_depth.png"));
+  std::string csv = read(d / "one" / "simulate.csv");
+  EXPECT_EQ(csv_without(csv_without(csv, "sim_ms"), "perception_ms"),
+            csv_without(csv_without(read(d / "two" / "simulate.csv"), "sim_ms"), "perception_ms"));
+  EXPECT_NE(csv.find("household/soda_can,C3,0,kinect"), std::string::npos) << csv;
+}

@@ -1,0 +1,208 @@
+// Experiment `simulate`: each object at each location (and trial) in front of the simulated
+// Kinect, or cut by the paper's `view: cut` protocol; perception turns the frame into Views. It
+// reports what the sensor returned and writes the depth images and the object's cloud.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "app/experiments.hpp"
+#include "app/sim_config.hpp"
+#include "eval/eval.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+using results::TrialRecord;
+
+const std::vector<std::string> kColumns{
+    "object", "location", "trial", "view", "valid_pixels", "object_pixels", "object_points", "clusters",
+    "table_angle_deg", "table_offset_mm", "noise_std_mm", "noise_model_mm", "shadowed_pixels", "edge_pixels", "grazing_pixels",
+    "hole_pixels", "area_fraction", "sim_ms", "perception_ms"};
+
+struct SimulateSettings {
+  std::string view;  // kinect | cut
+  sim::KinectCamera camera;
+  sim::SensorOptions sensor;
+  sim::CutOptions cut;
+  perception::PerceptionOptions perception;
+  std::vector<ClutterSpec> clutter;
+  bool figures = true, clouds = true;
+};
+
+std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t) {
+  return fmt::format("{}_{}_t{}", ctx.objects[t.object].spec.name, t.location, t.trial);
+}
+
+TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, const std::vector<LoadedObject>& clutter,
+                         const TrialSpec& t) {
+  const LoadedObject& target = ctx.objects[t.object];
+  sim::Scene scene;
+  scene.add(target.spec.full_name(), target.mesh.mesh, table_location(t.location));
+  for (std::size_t i = 0; i < clutter.size(); ++i)
+    scene.add(clutter[i].spec.full_name(), clutter[i].mesh.mesh, s.clutter[i].location, true);
+  const int target_id = 1;  // Scene::objects[0] + 1
+
+  Stopwatch sim_clock;
+  const sim::RayCaster caster(scene);
+  const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
+  const double sim_ms = sim_clock.elapsed_ms();
+
+  Stopwatch perception_clock;
+  const perception::Perception seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  const double perception_ms = perception_clock.elapsed_ms();
+
+  // Ground truth is used here only to say which cluster is the object under test.
+  std::size_t object_pixels = 0, best_overlap = 0;
+  const View* view = nullptr;
+  for (int id : frame.clean.object_id.pixels) object_pixels += id == target_id;
+  for (const auto& o : seen.objects) {
+    std::size_t overlap = 0;
+    for (std::size_t i = 0; i < o.view.mask.pixels.size(); ++i)
+      overlap += o.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == target_id;
+    if (overlap > best_overlap) best_overlap = overlap, view = &o.view;
+  }
+  // Measured noise against the model's prediction on the same pixels (incidence from the clean
+  // render's normals).
+  double sum2 = 0, model2 = 0;
+  std::size_t n = 0;
+  const Vec3 eye = s.camera.world_T_camera.translation();
+  for (int v = 0; v < frame.depth.height; ++v)
+    for (int u = 0; u < frame.depth.width; ++u) {
+      const std::size_t i = std::size_t(v) * frame.depth.width + u;
+      if (frame.clean.object_id.pixels[i] != target_id || !(frame.depth.pixels[i] > 0)) continue;
+      const double z0 = frame.clean.depth.pixels[i];
+      const double e = double(frame.depth.pixels[i]) - z0;
+      sum2 += e * e;
+      const Vec3 p = s.camera.world_T_camera * s.camera.intrinsics.back_project(u + 0.5, v + 0.5, z0);
+      const double c = std::abs(frame.clean.normal.pixels[i].cast<double>().dot((eye - p).normalized()));
+      const double sigma = sim::expected_axial_sigma(s.sensor.noise, s.camera, z0, std::acos(std::min(1.0, c)));
+      model2 += sigma * sigma;
+      ++n;
+    }
+  TrialRecord r;
+  r.set("view", "kinect");
+  r.set("valid_pixels", frame.valid_pixels);
+  r.set("object_pixels", object_pixels);
+  r.set("object_points", view ? view->cloud.size() : 0);
+  r.set("clusters", seen.objects.size());
+  r.set("table_angle_deg", std::acos(std::clamp(seen.table.plane.normal.z(), -1.0, 1.0)) * 180 / M_PI);
+  r.set("table_offset_mm", std::abs(seen.table.plane.offset) * 1e3);
+  r.set("noise_std_mm", n ? std::sqrt(sum2 / double(n)) * 1e3 : std::nan(""));
+  r.set("noise_model_mm", n ? std::sqrt(model2 / double(n)) * 1e3 : std::nan(""));
+  r.set("shadowed_pixels", frame.shadowed);
+  r.set("edge_pixels", frame.edge_pixels);
+  r.set("grazing_pixels", frame.grazing_pixels);
+  r.set("hole_pixels", frame.hole_pixels);
+  r.set("area_fraction", std::nan(""));
+  r.set("sim_ms", sim_ms);
+  r.set("perception_ms", perception_ms);
+  const std::string stem = trial_stem(ctx, t);
+  if (s.figures) {
+    io::write_depth_png(frame.depth, ctx.out_dir() / "figures" / (stem + "_depth.png"));
+    io::write_depth_colormap_png(frame.depth, ctx.out_dir() / "figures" / (stem + "_depth_color.png"),
+                                 s.camera.min_range, 1.5);
+  }
+  if (!view) {
+    r.status = "failed";
+    r.reason = object_pixels == 0 ? "the object is not in the camera's view" : "perception found no cluster on the object";
+    return r;
+  }
+  if (s.clouds) io::write_cloud_ply(view->cloud, ctx.out_dir() / "clouds" / (stem + ".ply"));
+  return r;
+}
+
+TrialRecord cut_trial(ExperimentContext& ctx, const SimulateSettings& s, const TrialSpec& t) {
+  const LoadedObject& target = ctx.objects[t.object];
+  RandomStream rng = ctx.stream(t, "cut");
+  Stopwatch sim_clock;
+  const sim::CutView cut = sim::cut_view(target.mesh.mesh, s.cut, s.sensor.noise, s.sensor, s.camera, rng);
+  const double sim_ms = sim_clock.elapsed_ms();
+  Stopwatch perception_clock;
+  const View view = perception::view_from_cloud(cut.cloud, cut.viewpoint, Vec3::UnitZ(), s.perception.normal_neighbours);
+  const double perception_ms = perception_clock.elapsed_ms();
+  // Noise against the noiseless surface: RMS distance of the cut's points to the mesh.
+  const eval::MeshDistance distance(target.mesh.mesh);
+  double sum2 = 0;
+  for (double d : distance.distances(cut.cloud.points)) sum2 += d * d;
+  TrialRecord r;
+  r.set("view", "cut");
+  r.set("object_points", view.cloud.size());
+  r.set("noise_std_mm", cut.cloud.size() ? std::sqrt(sum2 / double(cut.cloud.size())) * 1e3 : std::nan(""));
+  r.set("hole_pixels", cut.hole_samples);
+  r.set("area_fraction", cut.area_fraction);
+  r.set("sim_ms", sim_ms);
+  r.set("perception_ms", perception_ms);
+  if (s.clouds) io::write_cloud_ply(view.cloud, ctx.out_dir() / "clouds" / (trial_stem(ctx, t) + ".ply"));
+  if (view.cloud.size() == 0) {
+    r.status = "failed";
+    r.reason = "the cut left no points";
+  }
+  return r;
+}
+
+std::string markdown(const ExperimentContext& ctx, const SimulateSettings& s) {
+  using results::format_number;
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& r : ctx.records) {
+    auto num = [&](const char* c, int d) { return format_number(r.number(c), d); };
+    rows.push_back({r.get("object")->as_string(), r.get("location")->as_string(), num("trial", 0),
+                    num("valid_pixels", 0), num("object_pixels", 0), num("object_points", 0), num("noise_std_mm", 2),
+                    num("noise_model_mm", 2),
+                    num("table_angle_deg", 2), num("sim_ms", 1), num("perception_ms", 1), r.status});
+  }
+  std::string md = fmt::format("# Simulate: {}\n\nView `{}`, noise model `{}`, seed {}. Noise std: returned depth "
+                               "minus the noiseless render on the object's pixels (kinect), or RMS distance of the "
+                               "cut's points to the mesh (cut).\n\n",
+                               ctx.name(), s.view, s.sensor.noise.model, ctx.seed());
+  md += results::markdown_table({"object", "location", "trial", "valid px", "object px", "object points",
+                                 "noise std (mm)", "model σ (mm)", "table tilt (deg)", "sim (ms)", "perception (ms)", "status"},
+                                rows);
+  return md;
+}
+
+std::function<void(ExperimentContext&)> prepare_simulate(const io::ConfigSection& config) {
+  SimulateSettings s;
+  s.view = config.string("view", "kinect", "kinect: a simulated frame of the whole scene; cut: the paper's "
+                         "30 % surface patch (§V-A)", {"kinect", "cut"});
+  s.camera = read_camera(config);
+  s.sensor = read_sensor(config);
+  s.cut = read_cut(config);
+  s.perception = read_perception(config);
+  s.clutter = read_clutter(config);
+  const io::ConfigSection out = config.section("outputs", "which files each trial writes");
+  s.figures = out.boolean("figures", true, "depth PNGs (16-bit millimetres and a colour map) per trial");
+  s.clouds = out.boolean("clouds", true, "the object's cloud with normals as PLY per trial");
+  return [s](ExperimentContext& ctx) {
+    const std::vector<LoadedObject> clutter = load_clutter(s.clutter, *ctx.resolver, ctx.out_dir() / "meshes");
+    ctx.run_trials(ctx.all_trials(), [&](const TrialSpec& t) {
+      return s.view == "cut" ? cut_trial(ctx, s, t) : kinect_trial(ctx, s, clutter, t);
+    });
+    using results::summarize;
+    for (const char* column : {"valid_pixels", "object_points", "noise_std_mm", "noise_model_mm", "table_angle_deg", "area_fraction"}) {
+      const auto e = summarize(ctx.records, "all", column, "mean");
+      if (e.count > 0) ctx.summaries.push_back(e);
+    }
+    for (const char* column : {"sim_ms", "perception_ms"}) {
+      ctx.summaries.push_back(summarize(ctx.records, "all", column, "median"));
+      ctx.summaries.push_back(summarize(ctx.records, "all", column, "max"));
+    }
+    for (const auto& r : ctx.records) {
+      if (r.status != "ok") continue;
+      const std::string key = r.get("object")->as_string() + "@" + r.get("location")->as_string() + "#" +
+                              std::to_string(int(r.number("trial")));
+      ctx.summaries.push_back({key, "object_points", "value", r.number("object_points"), 1});
+    }
+    ctx.write_output("simulate.csv", results::to_csv(ctx.records, kColumns));
+    ctx.write_output("simulate.md", markdown(ctx, s));
+  };
+}
+
+}  // namespace
+
+Experiment simulate_experiment() {
+  return {"simulate", "render each object at each location with the simulated Kinect (or cut it, view: cut), "
+          "perceive it, write depth PNGs and clouds", true, prepare_simulate};
+}
+
+}  // namespace symgrasp::app
