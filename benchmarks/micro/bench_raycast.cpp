@@ -83,7 +83,7 @@ struct PlainEmbree {
         for (int i = 0; i < 16; ++i) {
           const int u = tx * 4 + (i & 3), v = ty * 4 + (i >> 2);
           valid[i] = (u < K.width && v < K.height) ? -1 : 0;
-          const Eigen::Vector3f d = R * Eigen::Vector3f(float((u + 0.5 - K.cx) / K.fx), float((v + 0.5 - K.cy) / K.fy), 1.0f);
+          const Eigen::Vector3f d = R * Eigen::Vector3f(float((u - K.cx) / K.fx), float((v - K.cy) / K.fy), 1.0f);
           rh.ray.org_x[i] = o.x(), rh.ray.org_y[i] = o.y(), rh.ray.org_z[i] = o.z();
           rh.ray.dir_x[i] = d.x(), rh.ray.dir_y[i] = d.y(), rh.ray.dir_z[i] = d.z();
           rh.ray.tnear[i] = 0.0f, rh.ray.tfar[i] = std::numeric_limits<float>::infinity();

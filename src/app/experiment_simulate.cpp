@@ -74,7 +74,7 @@ TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, cons
       const double z0 = frame.clean.depth.pixels[i];
       const double e = double(frame.depth.pixels[i]) - z0;
       sum2 += e * e;
-      const Vec3 p = s.camera.world_T_camera * s.camera.intrinsics.back_project(u + 0.5, v + 0.5, z0);
+      const Vec3 p = s.camera.world_T_camera * s.camera.intrinsics.back_project(u, v, z0);
       const double c = std::abs(frame.clean.normal.pixels[i].cast<double>().dot((eye - p).normalized()));
       const double sigma = sim::expected_axial_sigma(s.sensor.noise, s.camera, z0, std::acos(std::min(1.0, c)));
       model2 += sigma * sigma;

@@ -78,8 +78,9 @@ Render RayCaster::render(const Intrinsics& K, const Pose& world_T_camera) const 
         for (int i = 0; i < 16; ++i) {
           const int u = tx * 4 + (i & 3), v = ty * 4 + (i >> 2);
           valid[i] = (u < K.width && v < K.height) ? -1 : 0;
-          // Unnormalized direction with camera-frame z = 1: the hit distance t is the depth.
-          const Eigen::Vector3f d = R * Eigen::Vector3f(float((u + 0.5 - K.cx) / K.fx), float((v + 0.5 - K.cy) / K.fy), 1.0f);
+          // Through the pixel centre, at image coordinates (u, v) (OpenCV). Unnormalized direction
+          // with camera-frame z = 1: the hit distance t is the depth.
+          const Eigen::Vector3f d = R * Eigen::Vector3f(float((u - K.cx) / K.fx), float((v - K.cy) / K.fy), 1.0f);
           rh.ray.org_x[i] = origin.x();
           rh.ray.org_y[i] = origin.y();
           rh.ray.org_z[i] = origin.z();

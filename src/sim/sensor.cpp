@@ -57,7 +57,7 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
   std::vector<float> theta(N, 0.0f);
   std::vector<Cause> cause(N, Cause::kNoHit);
   auto world_point = [&](int u, int v) {
-    return Vec3(camera.world_T_camera * K.back_project(u + 0.5, v + 0.5, clean.depth.at(u, v)));
+    return Vec3(camera.world_T_camera * K.back_project(u, v, clean.depth.at(u, v)));
   };
   tbb::parallel_for(0, H, [&](int v) {
     for (int u = 0; u < W; ++u) {
@@ -146,7 +146,7 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
       for (int v = std::max(0, int(cv - r)); v <= std::min(H - 1, int(cv + r)); ++v)
         for (int u = std::max(0, int(cu - r)); u <= std::min(W - 1, int(cu + r)); ++u) {
           const std::size_t i = std::size_t(v) * W + u;
-          if (cause[i] == Cause::kValid && (u + 0.5 - cu) * (u + 0.5 - cu) + (v + 0.5 - cv) * (v + 0.5 - cv) <= r * r) {
+          if (cause[i] == Cause::kValid && (u - cu) * (u - cu) + (v - cv) * (v - cv) <= r * r) {
             cause[i] = Cause::kHole;
             frame.depth.pixels[i] = 0.0f;
           }

@@ -75,7 +75,7 @@ class RayCaster {
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
 
-  /// One ray per pixel centre in coherent 4 × 4 packets (rtcIntersect16), rows of tiles spread
+  /// One ray per pixel centre, pixel (u, v) at image coordinates (u, v) as in OpenCV, in coherent 4 × 4 packets (rtcIntersect16), rows of tiles spread
   /// over TBB's threads (the caller's arena decides how many).
   Render render(const Intrinsics& K, const Pose& world_T_camera) const;
   /// For each i, whether the open segment from[i] → to[i] hits any surface (16-ray occlusion
