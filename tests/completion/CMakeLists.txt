@@ -1,0 +1,5 @@
+foreach(method symmetry superquadric extrusion surface)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${method}/CMakeLists.txt")
+    add_subdirectory(${method})
+  endif()
+endforeach()
