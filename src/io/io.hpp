@@ -73,6 +73,12 @@ void write_obj(const Mesh& mesh, const fs::path& path);
 // ---------------------------------------------------------------------------------------------
 // Clouds and images (cloud_io.cpp, images.cpp), written atomically.
 
+/// Reads a point cloud: PLY (ascii or binary little endian; vertex x y z [nx ny nz], float or
+/// double), PCD (ascii or binary; fields x y z [normal_x normal_y normal_z]) or text ("x y z [nx ny
+/// nz]" per line, '#' comments; .txt .xyz .csv with commas or spaces). Normals are kept only when
+/// every point has them. InputError naming the file (and line for text) on bad content, NaN/Inf,
+/// or an empty cloud.
+Cloud read_cloud(const fs::path& path);
 /// Binary little-endian PLY: float x y z, and nx ny nz when the cloud has normals.
 void write_cloud_ply(const Cloud& cloud, const fs::path& path);
 /// 16-bit single-channel PNG of depth in millimetres (0 = no return; saturates at 65.535 m).
