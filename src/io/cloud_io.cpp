@@ -285,4 +285,21 @@ void write_cloud_ply(const Cloud& cloud, const fs::path& path) {
   write_file_atomic(path.string(), out);
 }
 
+void write_mesh_ply(const Mesh& mesh, const fs::path& path) {
+  std::string out = fmt::format("ply\nformat binary_little_endian 1.0\ncomment symgrasp mesh, metres\n"
+                                "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n"
+                                "element face {}\nproperty list uchar int vertex_indices\nend_header\n",
+                                mesh.vertices.size(), mesh.faces.size());
+  for (const Vec3& v : mesh.vertices) {
+    const float f[3] = {float(v.x()), float(v.y()), float(v.z())};
+    out.append(reinterpret_cast<const char*>(f), sizeof f);
+  }
+  for (const auto& face : mesh.faces) {
+    out.push_back(char(3));
+    const std::int32_t idx[3] = {face[0], face[1], face[2]};
+    out.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  }
+  write_file_atomic(path.string(), out);
+}
+
 }  // namespace symgrasp::io

@@ -81,6 +81,8 @@ void write_obj(const Mesh& mesh, const fs::path& path);
 Cloud read_cloud(const fs::path& path);
 /// Binary little-endian PLY: float x y z, and nx ny nz when the cloud has normals.
 void write_cloud_ply(const Cloud& cloud, const fs::path& path);
+/// Binary little-endian PLY mesh: float x y z vertices, uchar-counted int triangle lists.
+void write_mesh_ply(const Mesh& mesh, const fs::path& path);
 /// 16-bit single-channel PNG of depth in millimetres (0 = no return; saturates at 65.535 m).
 void write_depth_png(const Image<float>& depth_m, const fs::path& path);
 /// Colour-mapped depth PNG (turbo, near = red ... far = blue over [near, far] metres; no return

@@ -82,3 +82,13 @@ TEST(Clouds, BadCloudsNameTheFileAndLine) {
   EXPECT_NE(error_of(dir() / "missing.ply").find("not found"), std::string::npos);
   EXPECT_NE(error_of(write("c.obj", "v 1 2 3")).find("unsupported"), std::string::npos);
 }
+
+TEST(Clouds, MeshPlyReadsBackThroughAssimp) {
+  const Mesh box = make_extruded_polygon({{0, 0}, {0.05, 0}, {0.05, 0.03}, {0, 0.03}}, 0.02);
+  io::write_mesh_ply(box, dir() / "box_mesh.ply");
+  io::MeshImportOptions o;
+  o.units = io::LengthUnit::kMetre;
+  const auto m = io::load_mesh(dir() / "box_mesh.ply", o);
+  EXPECT_TRUE(mesh_topology(m.mesh).watertight());
+  EXPECT_NEAR(signed_volume(m.mesh), 0.05 * 0.03 * 0.02, 1e-9);
+}
