@@ -43,6 +43,9 @@ struct TrialSpec {
   std::size_t object = 0;  ///< index into ExperimentContext::objects
   std::string location;    ///< table location name, or "-" where none applies
   int trial = 0;
+  /// A method or input compared on the same data (e.g. "symmetry" / "plain"); not part of the
+  /// stream key, so every variant of a trial sees the same simulated data.
+  std::string variant;
 };
 
 /// Everything an experiment may use while it runs, and where it leaves its results.
@@ -65,8 +68,8 @@ class ExperimentContext {
 
   /// The random stream of one (object, location, trial, stage).
   RandomStream stream(const TrialSpec& t, const std::string& stage) const;
-  /// Every object × location × trial, in a fixed order.
-  std::vector<TrialSpec> all_trials() const;
+  /// Every object × location × trial (× variant, innermost), in a fixed order.
+  std::vector<TrialSpec> all_trials(const std::vector<std::string>& variants = {""}) const;
   /// Runs `body` for every trial on up to threads() threads; records come back in trial order.
   /// A body that throws yields a record with status "failed" and the exception's message.
   void run_trials(const std::vector<TrialSpec>& trials,
@@ -118,6 +121,27 @@ class ObjectResolver {
 
 /// The objects of a config's `objects` list (every object of the default dataset when absent).
 std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const ObjectResolver& resolver);
+
+/// Options of `bench complete`.
+struct CompleteOptions {
+  fs::path cloud;                        ///< PLY, PCD or text cloud
+  std::string method = "superquadric";   ///< a name from completion_methods()
+  bool symmetry = true;                  ///< mirror before fitting (superquadric)
+  Vec3 viewpoint = Vec3::Zero();         ///< sensor position in the cloud's frame (a sensor-frame cloud: 0)
+  Vec3 up = Vec3::UnitZ();               ///< the supporting plane's normal in the cloud's frame
+  fs::path out;                          ///< folder for parameters.json, completed.ply, mesh.ply
+};
+
+/// A completion method `bench complete` knows: it completes a View and writes its files into
+/// `out`, returning its parameters for parameters.json.
+struct CompletionMethod {
+  std::string name, description;
+  std::function<results::Json(const View&, const CompleteOptions&, const fs::path& out)> run;
+};
+const std::vector<CompletionMethod>& completion_methods();
+
+/// `bench complete`: 0 ok, 1 internal error, 2 bad input.
+int complete_command(const CompleteOptions& options);
 
 /// `bench run`: returns the exit code (0 ok, 1 internal error, 2 bad input).
 int run_command(const RunOptions& options);

@@ -16,11 +16,12 @@ RandomStream ExperimentContext::stream(const TrialSpec& t, const std::string& st
   return RandomStream(StreamKey{seed_, experiment_, objects.at(t.object).spec.full_name(), t.location, t.trial, stage});
 }
 
-std::vector<TrialSpec> ExperimentContext::all_trials() const {
+std::vector<TrialSpec> ExperimentContext::all_trials(const std::vector<std::string>& variants) const {
   std::vector<TrialSpec> out;
   for (std::size_t o = 0; o < objects.size(); ++o)
     for (const auto& loc : locations)
-      for (int t = 0; t < trials; ++t) out.push_back({o, loc, t});
+      for (int t = 0; t < trials; ++t)
+        for (const auto& v : variants) out.push_back({o, loc, t, v});
   return out;
 }
 

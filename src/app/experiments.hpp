@@ -7,5 +7,6 @@ namespace symgrasp::app {
 
 Experiment dataset_experiment();
 Experiment simulate_experiment();
+Experiment table1_experiment();
 
 }  // namespace symgrasp::app

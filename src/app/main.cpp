@@ -40,6 +40,18 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--meshes", meshes, "folder with MANIFEST.yaml of the YCB meshes (default $SYMGRASP_MESHES, "
                                           "else ../shared/meshes)");
 
+  app::CompleteOptions complete;
+  std::vector<double> viewpoint, up;
+  std::string symmetry = "on";
+  auto* complete_cmd = cli.add_subcommand("complete", "complete a cloud from a file (PLY, PCD or text x y z [nx ny nz])");
+  complete_cmd->add_option("--cloud", complete.cloud, "the partial cloud")->required()->check(CLI::ExistingFile);
+  complete_cmd->add_option("--method", complete.method, "completion method (superquadric)");
+  complete_cmd->add_option("--symmetry", symmetry, "mirror before fitting: on | off")->check(CLI::IsMember({"on", "off"}));
+  complete_cmd->add_option("--viewpoint", viewpoint, "sensor position X,Y,Z in the cloud's frame (default 0,0,0)")
+      ->delimiter(',')->expected(3);
+  complete_cmd->add_option("--up", up, "table normal X,Y,Z in the cloud's frame (default 0,0,1)")->delimiter(',')->expected(3);
+  complete_cmd->add_option("-o,--out", complete.out, "output folder")->required();
+
   std::string what = "all", list_meshes;
   auto* list_cmd = cli.add_subcommand("list", "list experiments, datasets, objects, locations and metrics");
   list_cmd->add_option("what", what, "all | experiments | datasets | objects | locations | metrics");
@@ -70,5 +82,11 @@ int main(int argc, char** argv) {
   }
   if (*list_cmd) return app::list_command(what, list_meshes.empty() ? std::nullopt : std::optional<std::filesystem::path>(list_meshes));
   if (*check_cmd) return app::check_command(baseline, results_file, update, reason);
+  if (*complete_cmd) {
+    complete.symmetry = symmetry == "on";
+    if (viewpoint.size() == 3) complete.viewpoint = Vec3(viewpoint[0], viewpoint[1], viewpoint[2]);
+    if (up.size() == 3) complete.up = Vec3(up[0], up[1], up[2]);
+    return app::complete_command(complete);
+  }
   return int(ExitCode::kInternal);
 }

@@ -49,6 +49,8 @@ const std::vector<MetricInfo>& metric_registry() {
       {"load_ms", "ms", Better::kLower, true, 0.0, "mesh import and normalization time"},
       {"wall_ms", "ms", Better::kLower, true, 0.0, "wall time of the whole run"},
       {"sim_ms", "ms", Better::kLower, true, 0.0, "ray casting and sensor effects of one frame (or one cut)"},
+      {"fit_ms", "ms", Better::kLower, true, 0.0, "superquadric fit, including the plane search for the symmetry input"},
+      {"symmetry_ms", "ms", Better::kLower, true, 0.0, "mirror-plane search"},
       {"perception_ms", "ms", Better::kLower, true, 0.0, "table, clusters, normals of one frame"},
   };
   return registry;

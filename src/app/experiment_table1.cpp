@@ -1,0 +1,274 @@
+// Experiment `table1` (the paper's Table I): each object at the five placements P1–P5, seen by the
+// simulated Kinect, fitted with a superquadric from the mirrored cloud (`symmetry`, the time
+// includes the plane search, as in the paper) and from the observed cloud alone (`plain`).
+// Accuracy and completeness of the fitted shape against the ground-truth mesh are reported too.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+#include "app/experiments.hpp"
+#include "app/sim_config.hpp"
+#include "completion/superquadric/superquadric.hpp"
+#include "completion/symmetry/symmetry.hpp"
+#include "eval/eval.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+using results::TrialRecord;
+
+const std::vector<std::string> kColumns{
+    "object", "paper_object", "location", "trial", "input", "points", "observed_points", "fit_ms", "symmetry_ms",
+    "accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm", "iterations", "size_a_mm", "size_b_mm",
+    "size_c_mm", "e1", "e2", "delta1_px", "delta2_mm", "symmetry_found"};
+
+/// The paper's Table I (seconds), per object: P1..P5 and the printed average.
+struct PaperRow {
+  std::array<double, 5> symmetry, plain;
+  double symmetry_avg, plain_avg;
+};
+const std::map<std::string, PaperRow>& paper_table1() {
+  static const std::map<std::string, PaperRow> t = {
+      {"apple", {{0.02, 0.13, 0.01, 0.06, 0.07}, {0.14, 0.17, 0.06, 0.06, 0.06}, 0.05, 0.098}},
+      {"milk", {{0.20, 0.07, 0.03, 0.05, 0.04}, {0.42, 0.56, 0.27, 0.53, 0.06}, 0.078, 0.368}},
+      {"jam", {{0.06, 0.11, 0.13, 0.08, 0.21}, {0.08, 0.29, 0.10, 0.08, 0.11}, 0.118, 0.132}},
+      {"raisins", {{0.29, 0.25, 0.31, 0.14, 0.27}, {0.36, 0.40, 0.43, 0.43, 0.32}, 0.252, 0.388}},
+      {"creamer", {{0.15, 0.15, 0.22, 0.13, 0.14}, {0.65, 0.09, 0.39, 0.26, 0.29}, 0.158, 0.336}},
+  };
+  return t;
+}
+
+struct Table1Settings {
+  sim::KinectCamera camera;
+  sim::SensorOptions sensor;
+  perception::PerceptionOptions perception;
+  completion::SymmetryOptions symmetry;
+  completion::SuperquadricOptions superquadric;
+  double size_max_factor = 1.5;
+  std::size_t eval_samples = 20000;
+  std::vector<std::string> inputs;
+  std::vector<std::string> paper_names;  // parallel to the config's objects (may be empty)
+};
+
+completion::SymmetryOptions read_symmetry(const io::ConfigSection& config) {
+  const io::ConfigSection s = config.section("symmetry", "mirror-plane search (Bohg et al. 2011)");
+  completion::SymmetryOptions o;
+  o.headings = int(s.integer("headings", o.headings, "candidate headings about the table normal", 1, 1000));
+  o.heading_range_deg = s.number("heading_range_deg", o.heading_range_deg, "headings within ± this of the initial guess, deg", 0.0, 90.0);
+  o.offsets = int(s.integer("offsets", o.offsets, "candidate offsets away from the camera", 1, 1000));
+  o.offset_step = s.number("offset_step", o.offset_step, "offset step, m", 1e-4, 1.0);
+  o.reject_delta1_px = s.number("reject_delta1_px", o.reject_delta1_px, "reject candidates with delta1 at or above this, px", 0.0, 1000.0);
+  o.reject_delta2 = s.number("reject_delta2", o.reject_delta2, "reject candidates with delta2 at or above this, m", 0.0, 1.0);
+  o.accept_delta1_px = s.number("accept_delta1_px", o.accept_delta1_px, "among delta1 below this, the smallest delta2 wins, px", 0.0, 1000.0);
+  o.refine = s.boolean("refine", o.refine, "refine heading and offset locally around the best candidate");
+  return o;
+}
+
+completion::SuperquadricOptions read_superquadric(const io::ConfigSection& config, double& size_max_factor) {
+  const io::ConfigSection s = config.section("superquadric", "superquadric fit (Ceres, eq. 2 of the paper)");
+  completion::SuperquadricOptions o;
+  o.eps_min = s.number("eps_min", o.eps_min, "lower bound of e1 and e2", 0.01, 2.0);
+  o.eps_max = s.number("eps_max", o.eps_max, "upper bound of e1 and e2 (below 2: convex)", 0.01, 1.99);
+  o.size_min = s.number("size_min", o.size_min, "lower bound of every half-axis, m", 1e-4, 1.0);
+  size_max_factor = s.number("size_max_factor", 1.5, "upper bound of every half-axis: this times the largest "
+                             "extent of the observed (unmirrored) cloud", 0.1, 100.0);
+  o.voxel_scales = s.numbers("voxel_scales", o.voxel_scales, "coarse-to-fine voxel sizes, m (0: the full cloud)");
+  o.max_iterations = int(s.integer("max_iterations", o.max_iterations, "Levenberg-Marquardt iterations per scale", 1, 100000));
+  o.try_permutations = s.boolean("try_permutations", o.try_permutations, "try the principal-axis assignments a partial view leaves open");
+  o.rest_on_table = s.boolean("rest_on_table", o.rest_on_table, "prior: the superquadric does not reach below the table");
+  return o;
+}
+
+TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const TrialSpec& t) {
+  const LoadedObject& target = ctx.objects[t.object];
+  const TableLocation location = table_location(t.location);
+  sim::Scene scene;
+  scene.add(target.spec.full_name(), target.mesh.mesh, location);
+  const sim::RayCaster caster(scene);
+  // The stream key has no variant: `symmetry` and `plain` rows see the same frame.
+  const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
+  const perception::Perception seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  const View* view = nullptr;
+  std::size_t best = 0;
+  for (const auto& o : seen.objects) {  // ground truth only says which cluster is the object
+    std::size_t overlap = 0;
+    for (std::size_t i = 0; i < o.view.mask.pixels.size(); ++i)
+      overlap += o.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == 1;
+    if (overlap > best) best = overlap, view = &o.view;
+  }
+  TrialRecord r;
+  r.set("paper_object", t.object < s.paper_names.size() ? s.paper_names[t.object] : "");
+  r.set("input", t.variant);
+  if (!view) {
+    r.status = "failed";
+    r.reason = "perception found no cluster on the object";
+    return r;
+  }
+  const Box3 observed_box = bounding_box(view->cloud.points);
+  completion::SuperquadricOptions sq = s.superquadric;
+  sq.size_max = s.size_max_factor * observed_box.extents().maxCoeff();  // same bound for both inputs
+  sq.table = view->table;
+  r.set("observed_points", view->cloud.size());
+
+  Stopwatch clock;
+  std::vector<Vec3> input = view->cloud.points;
+  double symmetry_ms = 0;
+  if (t.variant == "symmetry") {
+    const completion::SymmetryResult sym = completion::find_symmetry(*view, s.symmetry);
+    symmetry_ms = clock.elapsed_ms();
+    r.set("delta1_px", sym.delta1_px);
+    r.set("delta2_mm", sym.delta2 * 1e3);
+    r.set("symmetry_found", sym.found);
+    if (sym.found) input = sym.completed.points;
+  }
+  const completion::SuperquadricFit fit = completion::fit_superquadric(input, sq);
+  const double fit_ms = clock.elapsed_ms();
+
+  const Mesh truth = transformed(target.mesh.mesh, scene.objects[0].world_T_object);
+  RandomStream eval_rng = ctx.stream(t, "eval");
+  eval::SurfaceMetricsOptions eo;
+  eo.ground_truth_samples = s.eval_samples;
+  const eval::SurfaceMetrics m = eval::compare_meshes(completion::mesh_superquadric(fit.shape, 64), truth, eval_rng, eo);
+  r.set("points", input.size());
+  r.set("fit_ms", fit_ms);
+  r.set("symmetry_ms", symmetry_ms);
+  r.set("accuracy_mm", m.accuracy.mean * 1e3);
+  r.set("completeness_mm", m.completeness.mean * 1e3);
+  r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
+  r.set("fscore_5mm", m.fscore_at(0.005));
+  r.set("iterations", fit.iterations);
+  r.set("size_a_mm", fit.shape.size.x() * 1e3);
+  r.set("size_b_mm", fit.shape.size.y() * 1e3);
+  r.set("size_c_mm", fit.shape.size.z() * 1e3);
+  r.set("e1", fit.shape.e1);
+  r.set("e2", fit.shape.e2);
+  if (!fit.converged) {
+    r.status = "failed";
+    r.reason = "superquadric fit did not converge: " + fit.message;
+  }
+  return r;
+}
+
+std::string markdown(const ExperimentContext& ctx, const Table1Settings& s) {
+  using results::format_number;
+  const std::vector<std::string> placements{"P1", "P2", "P3", "P4", "P5"};
+  std::vector<std::vector<std::string>> rows;
+  bool apple_footnote = false;
+  for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+    const std::string name = ctx.objects[o].spec.full_name();
+    const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
+    const auto paper_row = paper_table1().find(paper);
+    std::map<std::string, double> avg_s;
+    for (const auto& input : s.inputs) {
+      std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), input};
+      double sum = 0, acc = 0, comp = 0;
+      int n = 0, nm = 0;
+      for (const auto& p : placements) {
+        double ms = std::nan(""), a = std::nan(""), c = std::nan("");
+        int count = 0;
+        for (const auto& r : ctx.records)
+          if (r.get("object")->as_string() == name && r.get("location")->as_string() == p &&
+              r.get("input")->as_string() == input && r.status == "ok") {
+            ms = (std::isnan(ms) ? 0 : ms) + r.number("fit_ms");
+            a = (std::isnan(a) ? 0 : a) + r.number("accuracy_mm");
+            c = (std::isnan(c) ? 0 : c) + r.number("completeness_mm");
+            ++count;
+          }
+        if (count) ms /= count, a /= count, c /= count;
+        row.push_back(format_number(ms / 1000.0, 3));
+        if (!std::isnan(ms)) sum += ms, ++n;
+        if (!std::isnan(a)) acc += a, comp += c, ++nm;
+      }
+      const double avg = n ? sum / n / 1000.0 : std::nan("");
+      avg_s[input] = avg;
+      row.push_back(format_number(avg, 3));
+      if (paper_row != paper_table1().end()) {
+        const PaperRow& pr = paper_row->second;
+        const double printed = input == "symmetry" ? pr.symmetry_avg : pr.plain_avg;
+        std::string cell = format_number(printed, 3);
+        if (paper == "apple" && input == "symmetry") cell += "¹", apple_footnote = true;
+        row.push_back(cell);
+      } else {
+        row.push_back("–");
+      }
+      row.push_back(format_number(nm ? acc / nm : std::nan(""), 2));
+      row.push_back(format_number(nm ? comp / nm : std::nan(""), 2));
+      rows.push_back(row);
+    }
+    // Time ratio symmetry / plain, ours and the paper's (from its five values).
+    if (avg_s.count("symmetry") && avg_s.count("plain")) {
+      std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), "ratio sym/plain"};
+      for (std::size_t k = 0; k < placements.size(); ++k) row.push_back("");
+      row.push_back(format_number(avg_s["symmetry"] / avg_s["plain"], 2));
+      if (paper_row != paper_table1().end()) {
+        double ps = 0, pp = 0;
+        for (int k = 0; k < 5; ++k) ps += paper_row->second.symmetry[k], pp += paper_row->second.plain[k];
+        row.push_back(format_number(ps / pp, 2));
+      } else {
+        row.push_back("–");
+      }
+      row.push_back("");
+      row.push_back("");
+      rows.push_back(row);
+    }
+  }
+  std::string md = fmt::format(
+      "# Table I: superquadric fitting times ({})\n\n"
+      "Fit time in seconds per placement (the `symmetry` time includes the mirror-plane search, as in the "
+      "paper), our average, the paper's average, and the mean accuracy (fitted surface → true mesh) and "
+      "completeness (true surface → fitted mesh) in mm over the placements. Simulated Kinect, noise model `{}`, "
+      "seed {}; {} threads (times are wall-clock per trial while other trials run).\n\n",
+      ctx.name(), s.sensor.noise.model, ctx.seed(), ctx.threads());
+  md += results::markdown_table({"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
+                                 "paper avg (s)", "accuracy (mm)", "completeness (mm)"},
+                                rows);
+  if (apple_footnote)
+    md += "\n¹ The paper prints 0.05 s, although its five values (0.02, 0.13, 0.01, 0.06, 0.07) average 0.058 s; "
+          "the paper's ratio is computed from the five values.\n";
+  return md;
+}
+
+std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& config) {
+  Table1Settings s;
+  s.camera = read_camera(config);
+  s.sensor = read_sensor(config);
+  s.perception = read_perception(config);
+  s.symmetry = read_symmetry(config);
+  s.superquadric = read_superquadric(config, s.size_max_factor);
+  const io::ConfigSection t = config.section("table1", "options of the Table I experiment");
+  s.inputs = t.strings("inputs", {"symmetry", "plain"}, "inputs to the fit: symmetry (mirrored cloud) and/or plain");
+  for (const auto& i : s.inputs)
+    if (i != "symmetry" && i != "plain") t.fail("inputs", "'" + i + "' is not one of symmetry, plain");
+  s.paper_names = t.strings("paper", {}, "the paper's object each config object stands in for, in order "
+                            "(apple, milk, jam, raisins, creamer), for the paper's numbers beside ours");
+  for (const auto& p : s.paper_names)
+    if (!p.empty() && !paper_table1().count(p)) t.fail("paper", "'" + p + "' is not one of apple, milk, jam, raisins, creamer");
+  s.eval_samples = std::size_t(t.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
+  return [s](ExperimentContext& ctx) {
+    ctx.run_trials(ctx.all_trials(s.inputs), [&](const TrialSpec& trial) { return table1_trial(ctx, s, trial); });
+    using results::summarize;
+    for (const auto& input : s.inputs) {
+      std::vector<TrialRecord> subset;
+      for (const auto& r : ctx.records)
+        if (r.get("input") && r.get("input")->as_string() == input) subset.push_back(r);
+      for (const char* metric : {"accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm"}) {
+        auto e = summarize(subset, input, metric, "mean");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+      auto e = summarize(subset, input, "fit_ms", "median");
+      if (e.count) ctx.summaries.push_back(e);
+    }
+    ctx.write_output("table1.csv", results::to_csv(ctx.records, kColumns));
+    ctx.write_output("table1.md", markdown(ctx, s));
+  };
+}
+
+}  // namespace
+
+Experiment table1_experiment() {
+  return {"table1", "the paper's Table I: superquadric fit time with and without symmetry mirroring at P1-P5, "
+          "with accuracy and completeness", true, prepare_table1};
+}
+
+}  // namespace symgrasp::app
