@@ -8,3 +8,8 @@ set_target_properties(bench_core_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMA
 add_executable(bench_raycast bench_raycast.cpp)
 target_link_libraries(bench_raycast PRIVATE benchmark::benchmark symgrasp::sim symgrasp::io embree TBB::tbb)
 set_target_properties(bench_raycast PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# Superquadric fit time against points, plain and mirrored.
+add_executable(bench_superquadric bench_superquadric.cpp)
+target_link_libraries(bench_superquadric PRIVATE benchmark::benchmark symgrasp::superquadric)
+set_target_properties(bench_superquadric PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
