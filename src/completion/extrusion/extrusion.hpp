@@ -1,0 +1,247 @@
+// symgrasp completion/extrusion: object completion from extrusions (paper §III-B; shared/DESIGN.md
+// §8), completion pipeline B. This header holds
+//  - a generic bounded minimizer, dynamic hill climbing (Yuret & de la Maza 1993), and
+//  - rotational extrusion: axis hypotheses from intersected normal lines, a RANSAC line through
+//    them, refinement of the axis by dynamic hill climbing on the paper's eq. 3, and the revolved
+//    (completed) cloud.
+// Linear extrusion lives in its own section below (added separately).
+//
+// Units: metres and radians inside; options given in degrees say so (`_deg`); timings in
+// milliseconds (`_ms`). Every random draw comes from the caller's RandomStream
+// (docs/CONVENTIONS.md §5): the same stream key gives the same result.
+//
+// References
+//  - D. Yuret and M. de la Maza, "Dynamic hill climbing: overcoming the limitations of optimization
+//    techniques", Second Turkish Symposium on Artificial Intelligence and Neural Networks, 1993.
+//  - M. A. Fischler and R. C. Bolles, "Random sample consensus: a paradigm for model fitting with
+//    applications to image analysis and automated cartography", CACM 24(6), 1981.
+//  - E. Parzen, "On estimation of a probability density function and mode", Annals of
+//    Mathematical Statistics 33(3), 1962 (the kernel density the paper cites as [20]).
+//  - The paper: "Exploiting Symmetries and Extrusions for Grasping Household Objects", ICRA 2015,
+//    §III-B "Object Completion from Extrusions", eq. 3.
+#pragma once
+
+#include "core/core.hpp"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace symgrasp::completion {
+
+// =============================================================================================
+// Dynamic hill climbing (hill_climbing.cpp)
+// =============================================================================================
+
+/// Settings of `dynamic_hill_climbing`. Step lengths and the tolerance are in NORMALIZED units:
+/// every parameter is mapped to [0, 1] over its bounds.
+struct HillClimbingOptions {
+  /// Total number of objective evaluations, restarts included. Default 2000.
+  int max_evaluations = 2000;
+  /// Initial length of every coordinate step vector (normalized units). Default 0.1 (a tenth of
+  /// each parameter's range). Restarts begin with it again.
+  double initial_step = 0.1;
+  /// A climb ends (a local optimum is recorded) when every step vector is shorter than this
+  /// (normalized units). Default 1e-4.
+  double tolerance = 1e-4;
+  /// Factor applied to a step vector that succeeded twice in a row. Default 2.1 (Yuret & de la
+  /// Maza's "double", slightly more so that grow/shrink cycles do not repeat exactly).
+  double grow = 2.1;
+  /// Factor applied to a step vector that failed; the opposite of a successful vector v becomes
+  /// −shrink·v. Default 0.47.
+  double shrink = 0.47;
+  /// Random candidate points drawn for each restart; the one farthest from every recorded optimum
+  /// (largest minimum distance) is taken. Default 3: with many candidates the farthest point is
+  /// nearly always on the box's boundary (maximin), which starves the interior. Measured on
+  /// Shekel-10 with 2000 evaluations over 200 seeds: 16 candidates found the global minimum in
+  /// 62 % of them, 3 in 85 % (without `revisit_radius`); with revisit_radius 0.05, 3 candidates 97 %.
+  int restart_candidates = 3;
+  /// A climb that comes within this distance (normalized units) of a recorded optimum without a
+  /// better value stops early, recording nothing: it is falling into a known basin, and the saved
+  /// evaluations buy more restarts. 0 disables. Default 0.05.
+  double revisit_radius = 0.05;
+  /// Whether to restart at all when a climb converges before the budget is spent. Default true.
+  bool restarts = true;
+};
+
+/// What `dynamic_hill_climbing` found.
+struct HillClimbingResult {
+  Eigen::VectorXd x;     ///< best point found, in the caller's (unnormalized) coordinates
+  double f = 0.0;        ///< objective at `x`
+  int evaluations = 0;   ///< objective evaluations used (<= max_evaluations)
+  int restarts = 0;      ///< climbs started after the first one
+  std::vector<Eigen::VectorXd> optima;  ///< the local optimum of every finished climb (caller's units)
+};
+
+/// \brief Minimizes `f` over the box [lower, upper] by dynamic hill climbing (Yuret & de la Maza
+/// 1993; shared/DESIGN.md §8 step 3).
+///
+/// Parameters are normalized to [0, 1]^d. There are 2d + 2 step vectors: ±s·e_i for each
+/// coordinate and a pair (+u, −shrink·u) along u, the sum of the recent successful steps. Each
+/// iteration tries the LONGEST vector v (ties: lowest index): the trial x + v is clamped to the box.
+/// On success x moves there; v grows (×grow) if it also succeeded last time, and its opposite is
+/// set to −shrink·v. On failure v shrinks (×shrink). When every vector is shorter than
+/// `tolerance`, the climb's optimum is recorded and, if budget remains and `restarts` is set, a new
+/// climb starts at the best of `restart_candidates` uniform random points by distance to the
+/// nearest recorded optimum, with fresh steps. Stops after `max_evaluations` evaluations.
+/// \param f objective (to be minimized); called with unnormalized points inside the box.
+/// \param lower, upper box bounds, same size d >= 1, lower < upper componentwise.
+/// \param start first point (clamped into the box).
+/// \param options see HillClimbingOptions.
+/// \param rng stream for the restart candidates only (a run without restarts draws nothing).
+/// \throws std::invalid_argument on mismatched sizes, an empty or inverted box, or a budget < 1.
+HillClimbingResult dynamic_hill_climbing(const std::function<double(const Eigen::VectorXd&)>& f,
+                                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                         const Eigen::VectorXd& start,
+                                         const HillClimbingOptions& options, RandomStream& rng);
+
+// =============================================================================================
+// Rotational extrusion (rotational.cpp)
+// =============================================================================================
+
+/// Settings of `fit_rotational`. Lengths in metres, angles in degrees where the name says so.
+struct RotationalOptions {
+  /// Point pairs drawn to make axis hypotheses (intersections of their normal lines). Default 2000.
+  int pairs = 2000;
+  /// Pairs whose normals make an angle below this are skipped: their lines are nearly parallel
+  /// and their closest points ill-defined (degrees). Default 10.
+  double min_pair_angle_deg = 10.0;
+  /// ... or above this (nearly anti-parallel normals, e.g. opposite sides of a cylinder, give
+  /// nearly parallel lines too) (degrees). Default 170.
+  double max_pair_angle_deg = 170.0;
+  /// Pairs whose normal lines pass farther apart than this (length of the shortest segment between
+  /// them) are skipped (m). Default 0.05.
+  double max_segment = 0.05;
+  /// RANSAC (Fischler & Bolles 1981) iterations of the line through the hypothesis points.
+  /// Default 500.
+  int ransac_iterations = 500;
+  /// RANSAC inlier distance of a hypothesis point to the line (m). Default 0.005.
+  double ransac_threshold = 0.005;
+  /// Fewest usable points, hypotheses and RANSAC inliers; below it the fit reports found = false.
+  /// Default 20.
+  int min_support = 20;
+  /// Cells across the r range of the (r, h) density grid of eq. 3 (the paper: 5–30). The cells'
+  /// metric size is fixed once, from the INITIAL axis: the observed r range (0 .. 1.1·max r)
+  /// divided by this; cells are square, so the h range (widened by 10 %) gets as many as it needs,
+  /// between grid_cells and 4·grid_cells. Default 30: two walls closer than two cells share
+  /// cells under bilinear binning and eq. 3 rewards pushing them apart (the axis moves off to make
+  /// a 3.5 mm mug wall look 5 mm thick at 20 cells, 0.5 mm off at 30), and a 0.5° tilt of a
+  /// noiseless half cylinder is only visible at 30 cells and more.
+  int grid_cells = 30;
+  /// Refinement objective: "grid" = eq. 3 on the bilinearly (softly) binned grid (fast, default);
+  /// "kde" = the exact Parzen kernel density the paper approximates (slow reference, O(n²) per
+  /// evaluation over at most `kde_max_points` points).
+  std::string energy = "grid";
+  /// Gaussian kernel bandwidth of the "kde" energy in the (r, h) half-plane (m). Default 0.002.
+  double kde_bandwidth = 0.002;
+  /// The "kde" energy uses every k-th point so that at most this many remain. Default 600.
+  int kde_max_points = 600;
+  /// The grid energy uses every k-th point so that at most this many remain (time bound; 0 = all).
+  /// Default 4000.
+  int energy_max_points = 4000;
+  /// Refinement box around the initial axis: tilt of the direction about two perpendicular axes
+  /// (degrees) and offset of the axis in the plane perpendicular to the initial direction (m).
+  /// Defaults 15° and 0.02 m.
+  double max_tilt_deg = 15.0;
+  double max_offset = 0.02;
+  /// Dynamic hill climbing of the axis' 4 degrees of freedom (normalized over the box above).
+  /// Defaults: budget 400 evaluations, first steps 0.1 of the box (3° of tilt, 4 mm of offset),
+  /// tolerance 1e-3 (0.03°, 40 µm).
+  HillClimbingOptions hill_climbing = [] {
+    HillClimbingOptions o;
+    o.max_evaluations = 400;
+    o.initial_step = 0.1;
+    o.tolerance = 1e-3;
+    return o;
+  }();
+  /// Height bin of the profile curve (m). Default 0.002.
+  double profile_bin = 0.002;
+  /// Observed (r, h) points are merged (mean position and normal) per square cell of this size
+  /// before revolving (m); 0 revolves every observed point. Default 0.001.
+  double revolve_cell = 0.001;
+  /// Copies of the profile around the axis in the completed cloud. Default 72 (every 5°).
+  int revolve_segments = 72;
+};
+
+/// Result of `fit_rotational`. (r, h) coordinates: r = distance to `axis`, h = position along
+/// `axis.direction` measured from `axis.point` (metres).
+struct RotationalFit {
+  bool found = false;
+  std::string reason;           ///< why not found ("" when found)
+  Line axis;                    ///< refined axis; direction oriented to +z (world up) when not horizontal
+  Line initial_axis;            ///< RANSAC + least-squares axis before refinement
+  double energy = 0.0;          ///< minimized objective at `axis` (−E of eq. 3 for "grid")
+  double initial_energy = 0.0;  ///< same objective at `initial_axis`
+  int evaluations = 0;          ///< objective evaluations of the refinement
+  int hypotheses = 0;           ///< normal-line intersection points kept
+  int inliers = 0;              ///< of them, RANSAC inliers of the initial axis
+  std::vector<Vec2> profile_rh; ///< every observed point as (r, h), input order
+  /// Closed (r, h) polygon (last vertex joins the first): outer wall, closed along the axis or
+  /// along an inner wall where one was seen (mug, bowl seen from above; hollow roll).
+  std::vector<Vec2> profile;
+  bool hollow = false;          ///< an inner wall was seen and kept in `profile`
+  Cloud completed;              ///< revolved oriented cloud, input (world) frame
+  double hypotheses_ms = 0, axis_ms = 0, refine_ms = 0, revolve_ms = 0;
+  double total_ms() const { return hypotheses_ms + axis_ms + refine_ms + revolve_ms; }
+};
+
+/// \brief Rotational extrusion of a partial cloud (paper §III-B; shared/DESIGN.md §8 steps 1–4).
+///
+/// 1. Hypotheses: `pairs` random point pairs; each pair's normal lines are intersected (midpoint of
+///    their shortest connecting segment); near-parallel pairs and long segments are skipped.
+/// 2. Initial axis: RANSAC line through the hypothesis points, then the least-squares (principal
+///    component) line of its inliers.
+/// 3. Refinement: dynamic hill climbing over the axis' 4 DoF (two tilts of the direction, 2-D
+///    offset) within ±max_tilt_deg, ±max_offset, minimizing `rotational_energy`.
+/// 4. Profile and completion: the observed points in (r, h) are the profile; a closed curve is
+///    built from them (`profile`), and the points are revolved about the axis into `completed`,
+///    normals revolved too (outward, as the input's).
+/// \param cloud_with_normals observed points (m) with unit normals facing the sensor (outward).
+/// \param options see RotationalOptions.
+/// \param rng stream for the pair sampling, RANSAC and the refinement's restarts.
+/// \return found = false with a reason for too few points, missing normals, too few hypotheses or
+///         inliers.
+RotationalFit fit_rotational(const Cloud& cloud_with_normals, const RotationalOptions& options,
+                             RandomStream& rng);
+
+/// \brief A fixed (r, h) grid for eq. 3: cells of a fixed metric size, chosen once, so that the
+/// grid does not stretch with each candidate axis (a grid re-fitted to each candidate's (r, h) box
+/// stretches the sharp profile away). r from 0; h from `h_min`, h measured along the candidate
+/// axis from its `point`.
+struct EnergyGrid {
+  double r_cell = 0.002, h_cell = 0.005;  ///< m
+  double h_min = -0.05;                   ///< h of the grid's lower edge (m)
+  int r_cells = 20, h_cells = 20;
+};
+
+/// The grid `fit_rotational` uses for `points` and its initial `axis`: r in [0, 1.1·max r] in
+/// `cells` cells; h over the observed range widened by 10 % in square cells of the same size
+/// (between `cells` and 4·`cells` of them).
+EnergyGrid make_energy_grid(const std::vector<Vec3>& points, const Line& axis, int cells);
+
+/// \brief The paper's eq. 3 with the sign that makes the TRUE axis the minimum.
+///
+/// Every point is rotated about `axis` onto a half-plane: r = distance to the axis, h =
+/// (p − axis.point)·axis.direction. Each point adds 1/n to the grid's cells by bilinear (soft)
+/// binning; with c_i the cell values, E = (1/M)(1/N) Σ_i Σ_{j ∈ 4-neighbours(i)} |c_i − c_j|
+/// (M cells, N = 4). Returned: −E.
+///
+/// Sign: at the true axis every point of a meridian lands on one sharp curve, so neighbouring
+/// cells differ most (high contrast, large E); a wrong axis smears the profile (low E). The paper
+/// calls E "minimized" but also says the density is maximized; the consistent reading is to
+/// maximize E, i.e. minimize −E, which tests/completion/extrusion proves on exact solids of
+/// revolution (the true axis beats 0.5° and 1 mm perturbations).
+double rotational_energy(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid);
+
+/// \brief The exact kernel-density objective the grid approximates (slow reference): minus the
+/// mean Parzen density of the (r, h) points at themselves, with a Gaussian kernel of `bandwidth`
+/// (m): −(1/n²) Σ_i Σ_j exp(−|q_i − q_j|² / (2 bandwidth²)). O(n²).
+double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, double bandwidth);
+
+// =============================================================================================
+// Linear extrusion (linear.cpp) — declarations follow below this line.
+// =============================================================================================
+
+}  // namespace symgrasp::completion

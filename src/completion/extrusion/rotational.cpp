@@ -1,0 +1,458 @@
+// Rotational extrusion (paper §III-B; shared/DESIGN.md §8 steps 1–4): axis hypotheses from
+// intersected normal lines, RANSAC + least-squares initial axis, dynamic-hill-climbing refinement
+// on eq. 3, profile curve and revolved cloud.
+#include "completion/extrusion/extrusion.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+namespace symgrasp::completion {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+/// Two unit vectors completing `d` to a right-handed orthonormal basis (deterministic).
+std::pair<Vec3, Vec3> perpendicular_basis(const Vec3& d) {
+  const Vec3 helper = std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = (helper - helper.dot(d) * d).normalized();
+  return {e1, d.cross(e1)};
+}
+
+/// Direction oriented to +z; a horizontal one to +x, then +y.
+Vec3 oriented(Vec3 d) {
+  d.normalize();
+  const double eps = 1e-12;
+  if (d.z() < -eps || (std::abs(d.z()) <= eps && (d.x() < -eps || (std::abs(d.x()) <= eps && d.y() < 0))))
+    d = -d;
+  return d;
+}
+
+/// Foot of `p` on the line through `a` along unit `d`.
+Vec3 foot(const Vec3& a, const Vec3& d, const Vec3& p) { return a + (p - a).dot(d) * d; }
+
+/// Every k-th point so that at most `max_points` remain (all of them for max_points <= 0).
+std::vector<Vec3> strided(const std::vector<Vec3>& pts, int max_points) {
+  if (max_points <= 0 || static_cast<int>(pts.size()) <= max_points) return pts;
+  const std::size_t stride = (pts.size() + max_points - 1) / static_cast<std::size_t>(max_points);
+  std::vector<Vec3> out;
+  out.reserve(pts.size() / stride + 1);
+  for (std::size_t i = 0; i < pts.size(); i += stride) out.push_back(pts[i]);
+  return out;
+}
+
+/// Least-squares (principal component) line of `pts`.
+Line pca_line(const std::vector<Vec3>& pts) {
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : pts) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  Line l;
+  l.point = mean;
+  l.direction = oriented(es.eigenvectors().col(2));
+  return l;
+}
+
+double median_of(std::vector<double> v) {
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  double hi = v[m];
+  if (v.size() % 2 == 1) return hi;
+  const double lo = *std::max_element(v.begin(), v.begin() + m);
+  return 0.5 * (lo + hi);
+}
+
+double quantile_of(std::vector<double> v, double q) {
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+/// One grid pass: bilinear (soft) binning of the (r, h) points into a grid padded by a ring of
+/// virtual cells (mass landing there is dropped), then Σ_i Σ_{j∈N4(i)} |c_i − c_j| over the real
+/// cells, the ring counting as 0. `shift` offsets the cell centres by that fraction of a cell.
+double grid_contrast(const std::vector<Vec2>& rh, const EnergyGrid& g, double shift,
+                     std::vector<double>& buf) {
+  const int W = g.r_cells + 2, H = g.h_cells + 2;  // padded
+  buf.assign(static_cast<std::size_t>(W) * H, 0.0);
+  const double w = 1.0 / static_cast<double>(rh.size());
+  for (const Vec2& q : rh) {
+    // Continuous cell coordinate: cell i's centre at i + 0.5 - shift (+1 for the padding ring).
+    const double gr = q.x() / g.r_cell - 0.5 + shift + 1.0;
+    const double gh = (q.y() - g.h_min) / g.h_cell - 0.5 + shift + 1.0;
+    const double fr = std::floor(gr), fh = std::floor(gh);
+    if (!(fr >= 0.0 && fh >= 0.0 && fr < W - 1 && fh < H - 1)) continue;
+    const int i = static_cast<int>(fr), j = static_cast<int>(fh);
+    const double tr = gr - fr, th = gh - fh;
+    double* row0 = &buf[static_cast<std::size_t>(j) * W + i];
+    double* row1 = row0 + W;
+    row0[0] += w * (1 - tr) * (1 - th);
+    row0[1] += w * tr * (1 - th);
+    row1[0] += w * (1 - tr) * th;
+    row1[1] += w * tr * th;
+  }
+  // Clear the ring: mass there left the grid.
+  for (int x = 0; x < W; ++x) buf[x] = buf[static_cast<std::size_t>(H - 1) * W + x] = 0.0;
+  for (int y = 0; y < H; ++y) buf[static_cast<std::size_t>(y) * W] = buf[static_cast<std::size_t>(y) * W + W - 1] = 0.0;
+  double sum = 0.0;
+  for (int y = 1; y < H - 1; ++y) {
+    const double* c = &buf[static_cast<std::size_t>(y) * W];
+    for (int x = 1; x < W - 1; ++x) {
+      const double v = c[x];
+      sum += std::abs(v - c[x - 1]) + std::abs(v - c[x + 1]) + std::abs(v - c[x - W]) + std::abs(v - c[x + W]);
+    }
+  }
+  return sum;
+}
+
+void to_rh(const std::vector<Vec3>& points, const Line& axis, std::vector<Vec2>& rh) {
+  rh.resize(points.size());
+  const Vec3 d = axis.direction.normalized();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vec3 v = points[k] - axis.point;
+    const double h = v.dot(d);
+    rh[k] = Vec2(std::sqrt(std::max(0.0, v.squaredNorm() - h * h)), h);
+  }
+}
+
+/// The axis of refinement parameters x = (tilt1, tilt2 [rad], offset1, offset2 [m]).
+Line axis_of(const Eigen::VectorXd& x, const Vec3& c0, const Vec3& d0, const Vec3& e1, const Vec3& e2) {
+  Line l;
+  l.direction = (d0 + std::tan(x(0)) * e1 + std::tan(x(1)) * e2).normalized();
+  l.point = c0 + x(2) * e1 + x(3) * e2;
+  return l;
+}
+
+}  // namespace
+
+EnergyGrid make_energy_grid(const std::vector<Vec3>& points, const Line& axis, int cells) {
+  if (points.empty()) throw std::invalid_argument("make_energy_grid: no points");
+  if (cells < 1) throw std::invalid_argument("make_energy_grid: cells must be >= 1");
+  std::vector<Vec2> rh;
+  to_rh(points, axis, rh);
+  double r_max = 0, h_lo = std::numeric_limits<double>::infinity(), h_hi = -h_lo;
+  for (const Vec2& q : rh) {
+    r_max = std::max(r_max, q.x());
+    h_lo = std::min(h_lo, q.y());
+    h_hi = std::max(h_hi, q.y());
+  }
+  const double ext = std::max(h_hi - h_lo, 1e-3);
+  const double r_ext = std::max(1.1 * r_max, 1e-3);
+  EnergyGrid g;
+  // Square cells: `cells` across the r range; the h range gets as many cells of the same size as
+  // it needs (at least `cells`, at most 4·cells). The h resolution is what detects a tilt (caps,
+  // shoulders and necks are sharp in h), so it must not be coarser than r's.
+  g.r_cells = cells;
+  g.r_cell = r_ext / cells;
+  g.h_cells = std::clamp(static_cast<int>(std::ceil(1.1 * ext / g.r_cell)), cells, 4 * cells);
+  g.h_cell = 1.1 * ext / g.h_cells;
+  g.h_min = h_lo - 0.05 * ext;
+  return g;
+}
+
+double rotational_energy(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid) {
+  if (points.empty()) return 0.0;
+  thread_local std::vector<Vec2> rh;
+  thread_local std::vector<double> buf;
+  to_rh(points, axis, rh);
+  // Two grids staggered by half a cell in r and h, averaged: with bilinear binning the contrast
+  // of one isolated point depends on where it falls in its cell (2·max(t, 1 − t) per direction),
+  // which would pull the profile onto cell centres; the average over the two phases is exactly
+  // constant, so only the points' concentration counts.
+  const double sum = 0.5 * (grid_contrast(rh, grid, 0.0, buf) + grid_contrast(rh, grid, 0.5, buf));
+  const double M = static_cast<double>(grid.r_cells) * grid.h_cells, N = 4.0;
+  // Minimize −E: the true axis maximizes the contrast (see the header).
+  return -sum / (M * N);
+}
+
+double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, double bandwidth) {
+  if (points.empty()) return 0.0;
+  std::vector<Vec2> rh;
+  to_rh(points, axis, rh);
+  const double inv = 1.0 / (2.0 * bandwidth * bandwidth);
+  double s = 0.0;
+  for (std::size_t i = 0; i < rh.size(); ++i) {
+    s += 1.0;  // j = i
+    for (std::size_t j = i + 1; j < rh.size(); ++j) s += 2.0 * std::exp(-(rh[i] - rh[j]).squaredNorm() * inv);
+  }
+  const double n = static_cast<double>(rh.size());
+  return -s / (n * n);
+}
+
+RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, RandomStream& rng) {
+  if (opt.energy != "grid" && opt.energy != "kde")
+    throw std::invalid_argument("fit_rotational: energy must be \"grid\" or \"kde\", got \"" + opt.energy + "\"");
+  if (opt.grid_cells < 1 || opt.revolve_segments < 1 || !(opt.profile_bin > 0))
+    throw std::invalid_argument("fit_rotational: grid_cells, revolve_segments and profile_bin must be positive");
+
+  RotationalFit fit;
+  const std::size_t n = cloud.size();
+  const std::size_t min_support = static_cast<std::size_t>(std::max(2, opt.min_support));
+  if (n < min_support) {
+    fit.reason = "too few points: " + std::to_string(n) + " < " + std::to_string(min_support);
+    return fit;
+  }
+  if (!cloud.has_normals()) {
+    fit.reason = "the cloud has no normals";
+    return fit;
+  }
+
+  // ---- 1. Hypotheses: intersections of normal lines of random point pairs. ----
+  Stopwatch sw;
+  const Box3 box = bounding_box(cloud.points);
+  const double diag = std::max(box.extents().norm(), 1e-3);
+  const double cos_min = std::cos(opt.min_pair_angle_deg * kDeg);
+  const double cos_max = std::cos(opt.max_pair_angle_deg * kDeg);
+  std::vector<Vec3> hyp;
+  hyp.reserve(static_cast<std::size_t>(std::max(0, opt.pairs)));
+  const long attempts = 4L * std::max(0, opt.pairs);
+  for (long a = 0; a < attempts && static_cast<int>(hyp.size()) < opt.pairs; ++a) {
+    const std::size_t i = rng.uniform_int(n), j = rng.uniform_int(n);
+    if (i == j) continue;
+    const Vec3& p1 = cloud.points[i];
+    const Vec3& p2 = cloud.points[j];
+    const Vec3 n1 = cloud.normals[i].normalized(), n2 = cloud.normals[j].normalized();
+    const double b = n1.dot(n2);  // cosine of the angle between the normals
+    if (b > cos_min || b < cos_max) continue;  // near-parallel (or anti-parallel) lines
+    const Vec3 w0 = p1 - p2;
+    const double dd = n1.dot(w0), e = n2.dot(w0), den = 1.0 - b * b;
+    const double t = (b * e - dd) / den, s = (e - b * dd) / den;
+    if (std::abs(t) > diag || std::abs(s) > diag) continue;  // meets far outside the object
+    const Vec3 q1 = p1 + t * n1, q2 = p2 + s * n2;
+    if ((q1 - q2).norm() > opt.max_segment) continue;
+    hyp.push_back(0.5 * (q1 + q2));
+  }
+  fit.hypotheses = static_cast<int>(hyp.size());
+  fit.hypotheses_ms = sw.elapsed_ms();
+  if (hyp.size() < min_support) {
+    fit.reason = "too few axis hypotheses: " + std::to_string(hyp.size());
+    return fit;
+  }
+
+  // ---- 2. Initial axis: RANSAC line (Fischler & Bolles 1981), then PCA on its inliers. ----
+  sw.restart();
+  const double thr2 = opt.ransac_threshold * opt.ransac_threshold;
+  auto inliers_of = [&](const Vec3& a, const Vec3& d, std::vector<Vec3>* out) {
+    int count = 0;
+    for (const Vec3& q : hyp) {
+      const Vec3 v = q - a;
+      const double h = v.dot(d);
+      if (v.squaredNorm() - h * h <= thr2) {
+        ++count;
+        if (out) out->push_back(q);
+      }
+    }
+    return count;
+  };
+  int best_count = -1;
+  Vec3 best_a = hyp[0], best_d = Vec3::UnitZ();
+  for (int it = 0; it < opt.ransac_iterations; ++it) {
+    const std::size_t i = rng.uniform_int(hyp.size()), j = rng.uniform_int(hyp.size());
+    const Vec3 dv = hyp[j] - hyp[i];
+    if (dv.norm() < 2.0 * opt.ransac_threshold) continue;  // direction ill-defined
+    const Vec3 d = dv.normalized();
+    const int c = inliers_of(hyp[i], d, nullptr);
+    if (c > best_count) { best_count = c; best_a = hyp[i]; best_d = d; }
+  }
+  if (best_count < 0) {  // every draw was too short: the hypotheses form one blob (a sphere)
+    best_a = hyp[0];
+    best_d = pca_line(hyp).direction;
+  }
+  std::vector<Vec3> in;
+  inliers_of(best_a, best_d, &in);
+  if (in.size() < min_support) {
+    fit.reason = "too few RANSAC inliers: " + std::to_string(in.size());
+    return fit;
+  }
+  Line init = pca_line(in);
+  {  // one more least-squares pass on the PCA line's own inliers
+    std::vector<Vec3> in2;
+    inliers_of(init.point, init.direction, &in2);
+    if (in2.size() >= min_support) { init = pca_line(in2); in = std::move(in2); }
+  }
+  fit.inliers = static_cast<int>(in.size());
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : cloud.points) centroid += p;
+  centroid /= static_cast<double>(n);
+  init.point = foot(init.point, init.direction, centroid);
+  fit.initial_axis = init;
+  fit.axis_ms = sw.elapsed_ms();
+
+  // ---- 3. Refinement: dynamic hill climbing over the axis' 4 DoF. ----
+  sw.restart();
+  const Vec3 d0 = init.direction, c0 = init.point;
+  const auto [e1, e2] = perpendicular_basis(d0);
+  const bool kde = opt.energy == "kde";
+  const std::vector<Vec3> epts = strided(cloud.points, kde ? opt.kde_max_points : opt.energy_max_points);
+  const EnergyGrid grid = make_energy_grid(epts, init, opt.grid_cells);
+  auto energy_at = [&](const Line& l) {
+    return kde ? rotational_kde_energy(epts, l, opt.kde_bandwidth) : rotational_energy(epts, l, grid);
+  };
+  auto objective = [&](const Eigen::VectorXd& x) { return energy_at(axis_of(x, c0, d0, e1, e2)); };
+  const double tilt = opt.max_tilt_deg * kDeg;
+  Eigen::VectorXd lo(4), hi(4);
+  lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
+  hi = -lo;
+  const HillClimbingResult hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4),
+                                                      opt.hill_climbing, rng);
+  fit.initial_energy = energy_at(init);
+  Line axis = axis_of(hc.x, c0, d0, e1, e2);
+  fit.energy = hc.f;
+  if (fit.initial_energy <= hc.f) {  // never return worse than the start
+    axis = init;
+    fit.energy = fit.initial_energy;
+  }
+  fit.evaluations = hc.evaluations;
+  axis.direction = oriented(axis.direction);
+  axis.point = foot(axis.point, axis.direction, centroid);
+  fit.axis = axis;
+  fit.refine_ms = sw.elapsed_ms();
+
+  // ---- 4. Profile and completion. ----
+  sw.restart();
+  const Vec3 d = axis.direction;
+  const auto [u1, u2] = perpendicular_basis(d);
+  struct RH { double r, h, nr, nh; };
+  std::vector<RH> obs(n);
+  fit.profile_rh.resize(n);
+  double h_lo = std::numeric_limits<double>::infinity(), h_hi = -h_lo;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 v = cloud.points[k] - axis.point;
+    const double h = v.dot(d);
+    const Vec3 radial = v - h * d;
+    const double r = radial.norm();
+    const Vec3 nn = cloud.normals[k].normalized();
+    const double nr = r > 1e-12 ? nn.dot(radial) / r : 0.0;
+    obs[k] = {r, h, nr, nn.dot(d)};
+    fit.profile_rh[k] = Vec2(r, h);
+    h_lo = std::min(h_lo, h);
+    h_hi = std::max(h_hi, h);
+  }
+
+  // Profile curve: per height bin the outer radius (median of outward-facing wall points, else
+  // the 95th percentile of cap points) and, where inward-facing wall points were seen, the inner
+  // radius (median). Gaps are interpolated; the curve is closed along the axis or the inner wall.
+  const double bin = opt.profile_bin;
+  const int nb = std::max(1, static_cast<int>(std::ceil((h_hi - h_lo) / bin + 1e-9)));
+  std::vector<std::vector<double>> outer(nb), inner(nb), cap(nb);
+  for (const RH& o : obs) {
+    const int b = std::min(nb - 1, std::max(0, static_cast<int>((o.h - h_lo) / bin)));
+    if (o.nr > 0.3) outer[b].push_back(o.r);
+    else if (o.nr < -0.3) inner[b].push_back(o.r);
+    else cap[b].push_back(o.r);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> r_out(nb, nan), r_in(nb, nan);
+  int inner_bins = 0, inner_points = 0, outer_bins = 0;
+  for (int b = 0; b < nb; ++b) {
+    if (!outer[b].empty()) r_out[b] = median_of(outer[b]);
+    else if (!cap[b].empty() && inner[b].empty()) r_out[b] = quantile_of(cap[b], 0.95);
+    if (inner[b].size() >= 2) {
+      const double ri = median_of(inner[b]);
+      if (std::isnan(r_out[b]) || ri < r_out[b] - 0.5 * bin) {
+        r_in[b] = ri;
+        ++inner_bins;
+        inner_points += static_cast<int>(inner[b].size());
+      }
+    }
+    if (!std::isnan(r_out[b])) ++outer_bins;
+  }
+  auto fill = [nb](std::vector<double>& v) {  // linear interpolation over gaps; returns first/last
+    int first = -1, last = -1;
+    for (int b = 0; b < nb; ++b)
+      if (!std::isnan(v[b])) { if (first < 0) first = b; last = b; }
+    if (first < 0) return std::pair<int, int>(-1, -1);
+    int prev = first;
+    for (int b = first + 1; b <= last; ++b) {
+      if (std::isnan(v[b])) continue;
+      for (int k = prev + 1; k < b; ++k) v[k] = v[prev] + (v[b] - v[prev]) * (k - prev) / double(b - prev);
+      prev = b;
+    }
+    return std::pair<int, int>(first, last);
+  };
+  auto [o_first, o_last] = fill(r_out);
+  const bool hollow = inner_bins >= std::max(3, outer_bins / 10) && inner_points >= 10;
+  std::pair<int, int> i_range{-1, -1};
+  if (hollow) i_range = fill(r_in);
+  auto hc_of = [&](int b) { return h_lo + (b + 0.5) * bin; };
+  std::vector<Vec2>& prof = fit.profile;
+  if (o_first >= 0) {
+    const double hb = hc_of(o_first), ht = hc_of(o_last);
+    auto outer_up = [&]() { for (int b = o_first; b <= o_last; ++b) prof.emplace_back(r_out[b], hc_of(b)); };
+    if (!hollow) {
+      prof.emplace_back(0.0, hb);
+      outer_up();
+      prof.emplace_back(0.0, ht);
+    } else {
+      const auto [i_first, i_last] = i_range;
+      // An inner wall "reaches" an end of the outer wall within 4 mm (a mug's 8 mm base, a bowl's
+      // 6 mm, must not read as a through hole).
+      const int tol = std::max(1, static_cast<int>(std::ceil(0.004 / bin - 1e-9)));
+      const bool open_top = i_last >= o_last - tol, open_bottom = i_first <= o_first + tol;
+      auto inner_down = [&](int from, int to) { for (int b = from; b >= to; --b) prof.emplace_back(std::min(r_in[b], r_out[std::clamp(b, o_first, o_last)]), hc_of(b)); };
+      if (open_top && open_bottom) {  // through hole (a roll)
+        outer_up();
+        inner_down(i_last, i_first);
+      } else if (open_top || (!open_bottom && (o_last - i_last) <= (i_first - o_first))) {  // mug, bowl
+        prof.emplace_back(0.0, hb);
+        outer_up();
+        inner_down(i_last, i_first);
+        prof.emplace_back(0.0, hc_of(i_first));
+      } else {  // opening at the bottom end of the axis
+        outer_up();
+        prof.emplace_back(0.0, ht);
+        prof.emplace_back(0.0, hc_of(i_last));
+        inner_down(i_last, i_first);
+      }
+      fit.hollow = true;
+    }
+  }
+
+  // Completed cloud: observed (r, h) points merged per revolve_cell (mean position and normal),
+  // revolved about the axis with their normals.
+  std::vector<RH> rev;
+  if (opt.revolve_cell > 0) {
+    std::map<std::pair<long, long>, std::pair<RH, int>> cells;
+    for (const RH& o : obs) {
+      const std::pair<long, long> key{static_cast<long>(std::floor(o.r / opt.revolve_cell)),
+                                      static_cast<long>(std::floor(o.h / opt.revolve_cell))};
+      auto& [acc, cnt] = cells[key];
+      if (cnt == 0) acc = {0, 0, 0, 0};
+      acc.r += o.r; acc.h += o.h; acc.nr += o.nr; acc.nh += o.nh;
+      ++cnt;
+    }
+    rev.reserve(cells.size());
+    for (const auto& [key, val] : cells) {
+      const double c = val.second;
+      rev.push_back({val.first.r / c, val.first.h / c, val.first.nr / c, val.first.nh / c});
+    }
+  } else {
+    rev = obs;
+  }
+  const int S = opt.revolve_segments;
+  fit.completed.points.reserve(rev.size() * S);
+  fit.completed.normals.reserve(rev.size() * S);
+  for (int k = 0; k < S; ++k) {
+    const double phi = 2.0 * kPi * k / S;
+    const Vec3 radial = std::cos(phi) * u1 + std::sin(phi) * u2;
+    for (const RH& o : rev) {
+      fit.completed.points.push_back(axis.point + o.h * d + o.r * radial);
+      Vec3 nn = o.nr * radial + o.nh * d;
+      const double len = nn.norm();
+      fit.completed.normals.push_back(len > 1e-12 ? Vec3(nn / len) : radial);
+    }
+  }
+  fit.revolve_ms = sw.elapsed_ms();
+  fit.found = true;
+  return fit;
+}
+
+}  // namespace symgrasp::completion

@@ -1,0 +1,334 @@
+// Rotational extrusion (completion/extrusion; paper §III-B, DESIGN §8): the sign of eq. 3 on exact
+// solids of revolution, axis accuracy on the paper's 30 % cut protocol with Kinect-like noise,
+// completion accuracy, profiles with inner walls, determinism. Ground truth: the household objects'
+// axis is z through the origin of the object frame. Measured numbers are printed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "completion/extrusion/extrusion.hpp"
+#include "core/core.hpp"
+#include "eval/eval.hpp"
+#include "io/io.hpp"
+#include "perception/perception.hpp"
+#include "sim/sim.hpp"
+
+using namespace symgrasp;
+using namespace symgrasp::completion;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+const io::ObjectSpec& household(const std::string& name) {
+  static const std::vector<io::ObjectSpec> specs =
+      io::load_household_dataset(fs::path(SYMGRASP_SOURCE_DIR) / "datasets/household.yaml");
+  for (const io::ObjectSpec& s : specs)
+    if (s.name == name) return s;
+  throw std::runtime_error("no household object " + name);
+}
+
+RandomStream stream(const std::string& object, std::int64_t trial, const std::string& stage) {
+  return RandomStream(StreamKey{2015, "test_extrusion", object, "", trial, stage});
+}
+
+double height_of(const Mesh& m) { return bounding_box(m.vertices).extents().z(); }
+
+/// Angle between two lines (degrees, 0..90).
+double angle_deg(const Line& a, const Line& b) {
+  return std::acos(std::min(1.0, std::abs(a.direction.normalized().dot(b.direction.normalized())))) / kDeg;
+}
+
+/// Distance between the fitted axis and the true axis (z through the origin) at height z0: where
+/// the fitted axis crosses the plane z = z0, its distance from (0, 0, z0).
+double offset_at(const Line& fitted, double z0) {
+  const Vec3 d = fitted.direction.normalized();
+  const double t = (z0 - fitted.point.z()) / d.z();
+  const Vec3 p = fitted.point + t * d;
+  return Vec2(p.x(), p.y()).norm();
+}
+
+/// Arc of the side wall the points cover around the true axis (degrees): 360 minus the largest
+/// angular gap among the points at least 1 cm from the axis and 1 cm from the top and bottom
+/// (the caps would cover every angle).
+double arc_seen_deg(const std::vector<Vec3>& pts, double height) {
+  std::vector<double> a;
+  a.reserve(pts.size());
+  for (const Vec3& p : pts)
+    if (p.z() > 0.01 && p.z() < height - 0.01 && Vec2(p.x(), p.y()).norm() > 0.01)
+      a.push_back(std::atan2(p.y(), p.x()));
+  if (a.size() < 2) return 0.0;
+  std::sort(a.begin(), a.end());
+  double gap = a.front() + 2 * kPi - a.back();
+  for (std::size_t i = 1; i < a.size(); ++i) gap = std::max(gap, a[i] - a[i - 1]);
+  return 360.0 - gap / kDeg;
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double h = (v.size() - 1) * q;
+  const std::size_t i = static_cast<std::size_t>(h);
+  return i + 1 < v.size() ? v[i] + (h - i) * (v[i + 1] - v[i]) : v[i];
+}
+
+/// The paper's protocol: a 30 % connected patch of the mesh, disparity noise as seen from
+/// 0.85 m (σ_z = 1.425e-3 · 0.85² ≈ 1.0 mm), holes on or off, normals re-estimated (k = 20)
+/// toward the viewpoint.
+struct CutCloud {
+  Cloud cloud;
+  Vec3 viewpoint;
+};
+CutCloud cut_cloud(const Mesh& mesh, bool holes, RandomStream& rng) {
+  sim::CutOptions co;
+  co.samples = 20000;
+  co.output_points = 4000;
+  co.distance = 0.85;
+  sim::NoiseModel noise;  // "disparity"
+  sim::SensorOptions so;
+  so.holes = holes;
+  const sim::CutView cut = sim::cut_view(mesh, co, noise, so, sim::KinectCamera{}, rng);
+  CutCloud out;
+  out.cloud = perception::estimate_normals(cut.cloud.points, cut.viewpoint, 20);
+  out.viewpoint = cut.viewpoint;
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// The sign of eq. 3: on exact samples of solids of revolution, the TRUE axis gives the lowest
+// −E (highest contrast) against axes tilted by 0.5° or moved by 1 mm. The grid is fixed from an
+// axis 1° and 1 mm off, as fit_rotational fixes it from its (imperfect) initial axis.
+TEST(RotationalEnergy, TrueAxisBeatsHalfDegreeAndOneMillimetrePerturbations) {
+  for (const std::string name : {"soda_can", "jam_jar", "creamer_bottle"}) {
+    const Mesh mesh = io::build_procedural_mesh(household(name));
+    const double H = height_of(mesh);
+    RandomStream rng = stream(name, 0, "samples");
+    const Cloud all = eval::sample_surface(mesh, 12000, rng);
+    std::vector<Vec3> half;  // a partial view: the x > 0 half (180° of arc)
+    for (const Vec3& p : all.points)
+      if (p.x() > 0) half.push_back(p);
+    for (const std::vector<Vec3>* pts : std::vector<const std::vector<Vec3>*>{&all.points, &half}) {
+      const Line truth{Vec3(0, 0, H / 2), Vec3::UnitZ()};
+      const Line init{Vec3(0.001, 0, H / 2), Vec3(std::sin(kDeg), 0, std::cos(kDeg))};
+      const EnergyGrid grid = make_energy_grid(*pts, init, RotationalOptions{}.grid_cells);
+      const double e_true = rotational_energy(*pts, truth, grid);
+      double best_perturbed = 1e300;  // lowest −E among the perturbed axes
+      for (int k = 0; k < 8; ++k) {
+        const double phi = k * kPi / 4;
+        const Vec3 u(std::cos(phi), std::sin(phi), 0);
+        const Line tilted{truth.point, (Vec3::UnitZ() + std::tan(0.5 * kDeg) * u).normalized()};
+        const Line moved{truth.point + 0.001 * u, Vec3::UnitZ()};
+        const double et = rotational_energy(*pts, tilted, grid), em = rotational_energy(*pts, moved, grid);
+        EXPECT_LT(e_true, et) << name << " tilt 0.5° toward " << k * 45 << "°";
+        EXPECT_LT(e_true, em) << name << " offset 1 mm toward " << k * 45 << "°";
+        best_perturbed = std::min(best_perturbed, std::min(et, em));
+      }
+      std::printf("%s (%s): -E true axis %.6g, best perturbed axis %.6g (%.1f %% higher)\n", name.c_str(),
+                  pts == &half ? "half" : "full", e_true, best_perturbed,
+                  100.0 * (best_perturbed - e_true) / std::abs(e_true));
+      // The exact kernel density (the paper's reference objective) agrees on the sign.
+      std::vector<Vec3> sub;
+      for (std::size_t i = 0; i < pts->size(); i += pts->size() / 600 + 1) sub.push_back((*pts)[i]);
+      const double k_true = rotational_kde_energy(sub, truth, 0.002);
+      const double k_tilt = rotational_kde_energy(sub, {truth.point, (Vec3::UnitZ() + std::tan(0.5 * kDeg) * Vec3::UnitX()).normalized()}, 0.002);
+      const double k_move = rotational_kde_energy(sub, {truth.point + Vec3(0.001, 0, 0), Vec3::UnitZ()}, 0.002);
+      EXPECT_LT(k_true, k_tilt) << name;
+      EXPECT_LT(k_true, k_move) << name;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Axis accuracy on the paper's protocol (30 % cut, ~1 mm noise, holes alternately off/on).
+TEST(FitRotational, AxisAccuracyOnThirtyPercentCuts) {
+  std::vector<double> all_ms;
+  for (const std::string name : {"soda_can", "soup_can", "creamer_bottle", "jam_jar"}) {
+    const Mesh mesh = io::build_procedural_mesh(household(name));
+    const double H = height_of(mesh);
+    std::vector<double> ang, off;
+    int attempts = 0;
+    for (int trial = 0; ang.size() < 10 && trial < 40; ++trial) {
+      ++attempts;
+      RandomStream cut_rng = stream(name, trial, "cut");
+      const CutCloud cc = cut_cloud(mesh, trial % 2 == 1, cut_rng);
+      if (arc_seen_deg(cc.cloud.points, H) < 120.0) continue;
+      RandomStream rng = stream(name, trial, "ransac");
+      const RotationalFit fit = fit_rotational(cc.cloud, {}, rng);
+      ASSERT_TRUE(fit.found) << name << " trial " << trial << ": " << fit.reason;
+      ang.push_back(angle_deg(fit.axis, {Vec3::Zero(), Vec3::UnitZ()}));
+      off.push_back(offset_at(fit.axis, H / 2) * 1000.0);
+      all_ms.push_back(fit.total_ms());
+      std::printf("  %s trial %d: %zu pts, arc %.0f°, axis %.2f° %.2f mm (initial %.2f° %.2f mm), "
+                  "E %.4g -> %.4g, %d evals, %.1f ms\n",
+                  name.c_str(), trial, cc.cloud.size(), arc_seen_deg(cc.cloud.points, H), ang.back(), off.back(),
+                  angle_deg(fit.initial_axis, {Vec3::Zero(), Vec3::UnitZ()}), offset_at(fit.initial_axis, H / 2) * 1000,
+                  fit.initial_energy, fit.energy, fit.evaluations, fit.total_ms());
+    }
+    ASSERT_GE(ang.size(), 10u) << name << ": too few views see 120° of arc in " << attempts << " cuts";
+    const double am = quantile(ang, 0.5), a90 = quantile(ang, 0.9), om = quantile(off, 0.5), o90 = quantile(off, 0.9);
+    std::printf("%s: %zu views (of %d cuts): axis angle median %.2f° p90 %.2f°, offset median %.2f mm p90 %.2f mm\n",
+                name.c_str(), ang.size(), attempts, am, a90, om, o90);
+    EXPECT_LE(am, 2.0) << name;
+    EXPECT_LE(a90, 5.0) << name;
+    EXPECT_LE(om, 2.0) << name;
+  }
+  std::printf("analysis time (hypotheses + axis + refine + revolve): median %.1f ms, p90 %.1f ms\n",
+              quantile(all_ms, 0.5), quantile(all_ms, 0.9));
+}
+
+// The apple (a spheroid, nearly a sphere) has no well-defined axis direction from a patch; every
+// normal line passes near its centre, so the axis must pass near the centre.
+TEST(FitRotational, SpheroidAxisPassesThroughTheCentre) {
+  const Mesh mesh = io::build_procedural_mesh(household("apple"));
+  const Vec3 centre = bounding_box(mesh.vertices).center();
+  std::vector<double> dist;
+  for (int trial = 0; trial < 10; ++trial) {
+    RandomStream cut_rng = stream("apple", trial, "cut");
+    const CutCloud cc = cut_cloud(mesh, trial % 2 == 1, cut_rng);
+    RandomStream rng = stream("apple", trial, "ransac");
+    const RotationalFit fit = fit_rotational(cc.cloud, {}, rng);
+    ASSERT_TRUE(fit.found) << fit.reason;
+    dist.push_back(fit.axis.distance(centre) * 1000.0);
+  }
+  std::printf("apple: axis distance to centre median %.2f mm, max %.2f mm\n", quantile(dist, 0.5),
+              quantile(dist, 1.0));
+  EXPECT_LE(quantile(dist, 0.5), 2.0);
+  EXPECT_LE(quantile(dist, 0.9), 3.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The completed (revolved) cloud of a can lies on the true mesh within ~2 mm on average.
+TEST(FitRotational, CompletedCanLiesOnTheTrueMesh) {
+  for (const std::string name : {"soda_can", "soup_can"}) {
+    const Mesh mesh = io::build_procedural_mesh(household(name));
+    const eval::MeshDistance md(mesh);
+    for (int trial = 0; trial < 3; ++trial) {
+      RandomStream cut_rng = stream(name, 100 + trial, "cut");
+      const CutCloud cc = cut_cloud(mesh, true, cut_rng);
+      RandomStream rng = stream(name, 100 + trial, "ransac");
+      const RotationalFit fit = fit_rotational(cc.cloud, {}, rng);
+      ASSERT_TRUE(fit.found) << fit.reason;
+      ASSERT_TRUE(fit.completed.has_normals());
+      const eval::DistanceStats s = eval::distance_stats(md.distances(fit.completed.points));
+      const eval::DistanceStats s_obs = eval::distance_stats(md.distances(cc.cloud.points));
+      std::printf("%s trial %d: completed %zu pts, distance to mesh mean %.2f mm median %.2f p95 %.2f "
+                  "(observed points: mean %.2f mm); arc %.0f°\n",
+                  name.c_str(), trial, fit.completed.size(), s.mean * 1000, s.median * 1000, s.p95 * 1000,
+                  s_obs.mean * 1000, arc_seen_deg(cc.cloud.points, height_of(mesh)));
+      EXPECT_LE(s.mean, 0.002) << name << " trial " << trial;
+      // The completion covers the whole circumference: points on every side of the axis.
+      EXPECT_GT(arc_seen_deg(fit.completed.points, height_of(mesh)), 350.0);
+      // Revolved normals point outward like the input's: away from the axis on the side wall.
+      int outward = 0, side = 0;
+      for (std::size_t i = 0; i < fit.completed.size(); ++i) {
+        const Vec3& p = fit.completed.points[i];
+        if (p.z() < 0.02 || p.z() > height_of(mesh) - 0.02) continue;
+        ++side;
+        outward += fit.completed.normals[i].dot(Vec3(p.x(), p.y(), 0)) > 0;
+      }
+      EXPECT_GT(outward, 0.95 * side);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Profiles: a solid can closes along the axis; a roll and a mug seen from above keep their inner
+// walls. Exact samples, "visible" = facing the viewpoint (back faces culled; no occlusion test),
+// normals oriented toward the viewpoint as the sensor's would be.
+TEST(FitRotational, ProfileKeepsInnerWallsWhereSeen) {
+  struct Case { std::string name; Vec3 view; bool hollow; };
+  for (const Case& c : {Case{"soup_can", Vec3(0.6, 0.0, 0.5), false},
+                        Case{"toilet_paper_roll", Vec3(0.35, 0.0, 0.8), true},
+                        Case{"mug_body", Vec3(0.3, 0.0, 0.8), true}}) {
+    const Mesh mesh = io::build_procedural_mesh(household(c.name));
+    RandomStream srng = stream(c.name, 0, "samples");
+    const Cloud all = eval::sample_surface(mesh, 20000, srng);
+    Cloud seen;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.normals[i].dot(c.view - all.points[i]) > 0) {
+        seen.points.push_back(all.points[i]);
+        seen.normals.push_back(all.normals[i]);
+      }
+    RandomStream rng = stream(c.name, 0, "ransac");
+    const RotationalFit fit = fit_rotational(seen, {}, rng);
+    ASSERT_TRUE(fit.found) << c.name << ": " << fit.reason;
+    std::printf("%s: %zu pts, axis %.2f°, hollow %d, profile %zu vertices\n", c.name.c_str(), seen.size(),
+                angle_deg(fit.axis, {Vec3::Zero(), Vec3::UnitZ()}), fit.hollow, fit.profile.size());
+    std::printf("  axis offset at mid-height %.2f mm\n", offset_at(fit.axis, height_of(mesh) / 2) * 1000);
+    EXPECT_EQ(fit.hollow, c.hollow) << c.name;
+    ASSERT_GE(fit.profile.size(), 4u);
+    // The closed curve encloses the true profile's area (ccw, positive) within 15 %.
+    const double area = polygon_area(fit.profile), true_area = polygon_area(household(c.name).truth.profile);
+    std::printf("  profile area %.2f cm², true %.2f cm²\n", area * 1e4, true_area * 1e4);
+    EXPECT_NEAR(area, true_area, 0.15 * true_area) << c.name;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(FitRotational, SameStreamKeySameResult) {
+  const Mesh mesh = io::build_procedural_mesh(household("jam_jar"));
+  RandomStream cut_rng = stream("jam_jar", 7, "cut");
+  const CutCloud cc = cut_cloud(mesh, true, cut_rng);
+  RandomStream a = stream("jam_jar", 7, "ransac"), b = stream("jam_jar", 7, "ransac");
+  const RotationalFit fa = fit_rotational(cc.cloud, {}, a), fb = fit_rotational(cc.cloud, {}, b);
+  ASSERT_TRUE(fa.found);
+  EXPECT_EQ(fa.axis.point, fb.axis.point);
+  EXPECT_EQ(fa.axis.direction, fb.axis.direction);
+  EXPECT_EQ(fa.energy, fb.energy);
+  EXPECT_EQ(fa.evaluations, fb.evaluations);
+  EXPECT_EQ(fa.profile, fb.profile);
+  EXPECT_EQ(fa.completed.points, fb.completed.points);
+  RandomStream c = stream("jam_jar", 8, "ransac");
+  const RotationalFit fc = fit_rotational(cc.cloud, {}, c);
+  EXPECT_NE(fa.axis.direction, fc.axis.direction);  // another stream, other draws
+}
+
+// The slow reference objective (exact kernel density) finds the same axis as the grid.
+TEST(FitRotational, KernelDensityReferenceAgreesWithTheGrid) {
+  const Mesh mesh = io::build_procedural_mesh(household("soup_can"));
+  const double H = height_of(mesh);
+  RandomStream cut_rng = stream("soup_can", 3, "cut");
+  const CutCloud cc = cut_cloud(mesh, false, cut_rng);
+  RotationalOptions kde;
+  kde.energy = "kde";
+  RandomStream a = stream("soup_can", 3, "ransac"), b = stream("soup_can", 3, "ransac");
+  const RotationalFit fg = fit_rotational(cc.cloud, {}, a), fk = fit_rotational(cc.cloud, kde, b);
+  ASSERT_TRUE(fg.found && fk.found);
+  const Line z{Vec3::Zero(), Vec3::UnitZ()};
+  std::printf("grid: %.2f° %.2f mm in %.1f ms; kde: %.2f° %.2f mm in %.1f ms\n", angle_deg(fg.axis, z),
+              offset_at(fg.axis, H / 2) * 1000, fg.refine_ms, angle_deg(fk.axis, z), offset_at(fk.axis, H / 2) * 1000,
+              fk.refine_ms);
+  EXPECT_LE(angle_deg(fk.axis, z), 1.0);
+  EXPECT_LE(offset_at(fk.axis, H / 2), 0.001);
+  EXPECT_LE(angle_deg(fg.axis, fk.axis), 1.0);
+}
+
+TEST(FitRotational, ReportsWhyNothingWasFound) {
+  RandomStream rng = stream("none", 0, "ransac");
+  Cloud few;
+  for (int i = 0; i < 5; ++i) { few.points.push_back(Vec3(i, 0, 0)); few.normals.push_back(Vec3::UnitZ()); }
+  RotationalFit f = fit_rotational(few, {}, rng);
+  EXPECT_FALSE(f.found);
+  EXPECT_NE(f.reason.find("too few points"), std::string::npos);
+  Cloud no_normals;
+  for (int i = 0; i < 100; ++i) no_normals.points.push_back(Vec3(0.001 * i, 0, 0));
+  f = fit_rotational(no_normals, {}, rng);
+  EXPECT_FALSE(f.found);
+  EXPECT_NE(f.reason.find("normals"), std::string::npos);
+  Cloud plane;  // parallel normals: no hypotheses
+  for (int i = 0; i < 400; ++i) { plane.points.push_back(Vec3(0.001 * (i % 20), 0.001 * (i / 20), 0)); plane.normals.push_back(Vec3::UnitZ()); }
+  f = fit_rotational(plane, {}, rng);
+  EXPECT_FALSE(f.found);
+  EXPECT_NE(f.reason.find("hypotheses"), std::string::npos);
+  RotationalOptions bad;
+  bad.energy = "nope";
+  EXPECT_THROW(fit_rotational(plane, bad, rng), std::invalid_argument);
+}
