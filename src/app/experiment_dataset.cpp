@@ -67,7 +67,7 @@ std::string markdown(const ExperimentContext& ctx) {
   for (const auto& r : ctx.records) {
     auto num = [&](const char* c, int d) { return format_number(r.number(c), d); };
     const Json* wt = r.get("watertight");
-    rows.push_back({r.get("object")->as_string(), r.get("category") ? r.get("category")->as_string() : "",
+    rows.push_back({r.text("object"), r.get("category") ? r.text("category") : "",
                     fmt::format("{} × {} × {}", num("extent_x_mm", 1), num("extent_y_mm", 1), num("extent_z_mm", 1)),
                     num("area_cm2", 2), num("volume_ml", 2), num("volume_analytic_ml", 2), num("volume_error_pct", 3),
                     wt && wt->is_bool() ? (wt->as_bool() ? "yes" : "no") : "–", num("euler_characteristic", 0),
@@ -107,7 +107,7 @@ std::function<void(ExperimentContext&)> prepare_dataset(const io::ConfigSection&
     add("load_ms", "mean");
     for (const auto& r : ctx.records) {
       if (r.status != "ok") continue;
-      const std::string obj = r.get("object")->as_string();
+      const std::string obj = r.text("object");
       ctx.summaries.push_back({obj, "volume_ml", "value", r.number("volume_ml"), 1});
       ctx.summaries.push_back({obj, "area_cm2", "value", r.number("area_cm2"), 1});
     }

@@ -146,7 +146,7 @@ std::string markdown(const ExperimentContext& ctx, const SimulateSettings& s) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& r : ctx.records) {
     auto num = [&](const char* c, int d) { return format_number(r.number(c), d); };
-    rows.push_back({r.get("object")->as_string(), r.get("location")->as_string(), num("trial", 0),
+    rows.push_back({r.text("object"), r.text("location"), num("trial", 0),
                     num("valid_pixels", 0), num("object_pixels", 0), num("object_points", 0), num("noise_std_mm", 2),
                     num("noise_model_mm", 2),
                     num("table_angle_deg", 2), num("sim_ms", 1), num("perception_ms", 1), r.status});
@@ -189,7 +189,7 @@ std::function<void(ExperimentContext&)> prepare_simulate(const io::ConfigSection
     }
     for (const auto& r : ctx.records) {
       if (r.status != "ok") continue;
-      const std::string key = r.get("object")->as_string() + "@" + r.get("location")->as_string() + "#" +
+      const std::string key = r.text("object") + "@" + r.text("location") + "#" +
                               std::to_string(int(r.number("trial")));
       ctx.summaries.push_back({key, "object_points", "value", r.number("object_points"), 1});
     }

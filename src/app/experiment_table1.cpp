@@ -88,7 +88,17 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
   const sim::RayCaster caster(scene);
   // The stream key has no variant: `symmetry` and `plain` rows see the same frame.
   const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
-  const perception::Perception seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  TrialRecord r;
+  r.set("paper_object", t.object < s.paper_names.size() ? s.paper_names[t.object] : "");
+  r.set("input", t.variant);
+  perception::Perception seen;
+  try {
+    seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.reason = e.what();
+    return r;
+  }
   const View* view = nullptr;
   std::size_t best = 0;
   for (const auto& o : seen.objects) {  // ground truth only says which cluster is the object
@@ -97,9 +107,6 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
       overlap += o.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == 1;
     if (overlap > best) best = overlap, view = &o.view;
   }
-  TrialRecord r;
-  r.set("paper_object", t.object < s.paper_names.size() ? s.paper_names[t.object] : "");
-  r.set("input", t.variant);
   if (!view) {
     r.status = "failed";
     r.reason = "perception found no cluster on the object";
@@ -168,8 +175,8 @@ std::string markdown(const ExperimentContext& ctx, const Table1Settings& s) {
         double ms = std::nan(""), a = std::nan(""), c = std::nan("");
         int count = 0;
         for (const auto& r : ctx.records)
-          if (r.get("object")->as_string() == name && r.get("location")->as_string() == p &&
-              r.get("input")->as_string() == input && r.status == "ok") {
+          if (r.text("object") == name && r.text("location") == p &&
+              r.text("input") == input && r.status == "ok") {
             ms = (std::isnan(ms) ? 0 : ms) + r.number("fit_ms");
             a = (std::isnan(a) ? 0 : a) + r.number("accuracy_mm");
             c = (std::isnan(c) ? 0 : c) + r.number("completeness_mm");
@@ -251,7 +258,7 @@ std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& 
     for (const auto& input : s.inputs) {
       std::vector<TrialRecord> subset;
       for (const auto& r : ctx.records)
-        if (r.get("input") && r.get("input")->as_string() == input) subset.push_back(r);
+        if (r.text("input") == input) subset.push_back(r);
       for (const char* metric : {"accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm"}) {
         auto e = summarize(subset, input, metric, "mean");
         if (e.count) ctx.summaries.push_back(e);

@@ -8,5 +8,6 @@ namespace symgrasp::app {
 Experiment dataset_experiment();
 Experiment simulate_experiment();
 Experiment table1_experiment();
+Experiment accuracy_experiment();
 
 }  // namespace symgrasp::app

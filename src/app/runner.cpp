@@ -89,8 +89,8 @@ int run_command(const RunOptions& options) {
     ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
     ctx.write_output("results.json", results::make_results_json(run, ctx.records, ctx.summaries).dump() + "\n");
     for (const auto& r : ctx.records)
-      if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.get("object")->as_string(),
-                                              r.get("location")->as_string(), r.number("trial"), r.reason);
+      if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.text("object"),
+                                              r.text("location"), r.number("trial"), r.reason);
     spdlog::info("{} trials, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), failed, run.wall_ms,
                  fmt::join(ctx.outputs(), ", "));
     return int(ExitCode::kOk);

@@ -51,6 +51,8 @@ const std::vector<MetricInfo>& metric_registry() {
       {"sim_ms", "ms", Better::kLower, true, 0.0, "ray casting and sensor effects of one frame (or one cut)"},
       {"fit_ms", "ms", Better::kLower, true, 0.0, "superquadric fit, including the plane search for the symmetry input"},
       {"symmetry_ms", "ms", Better::kLower, true, 0.0, "mirror-plane search"},
+      {"analysis_ms", "ms", Better::kLower, true, 0.0, "extrusion analysis: hypotheses, axis, refinement, revolve"},
+      {"mesh_ms", "ms", Better::kLower, true, 0.0, "meshing of a completion (lathe or Poisson)"},
       {"perception_ms", "ms", Better::kLower, true, 0.0, "table, clusters, normals of one frame"},
   };
   return registry;

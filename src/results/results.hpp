@@ -104,6 +104,7 @@ struct TrialRecord {
   void set(const std::string& column, Json value);
   const Json* get(const std::string& column) const;
   double number(const std::string& column) const;  ///< NaN when absent or not a number
+  std::string text(const std::string& column) const;  ///< "" when absent or not a string
 };
 
 /// CSV (RFC 4180 quoting) of `records` with the given columns in order; status and reason are

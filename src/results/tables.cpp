@@ -43,6 +43,11 @@ double TrialRecord::number(const std::string& column) const {
   return v && v->is_number() ? v->as_number() : std::numeric_limits<double>::quiet_NaN();
 }
 
+std::string TrialRecord::text(const std::string& column) const {
+  const Json* v = get(column);
+  return v && v->is_string() ? v->as_string() : std::string();
+}
+
 std::string to_csv(const std::vector<TrialRecord>& records, const std::vector<std::string>& columns) {
   std::string out;
   for (const auto& c : columns) out += csv_escape(c) + ",";

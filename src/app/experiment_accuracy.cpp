@@ -1,0 +1,264 @@
+// Experiment `accuracy` (the paper's §V-A): rotationally symmetric objects, partial views (the
+// paper's 30 % cut with Kinect-like holes and noise, and full simulated Kinect frames), completed
+// by the rotational extrusion pipeline; every configuration also reports the observed points
+// alone (`visible-only`) so that the gain of completing is visible.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+#include "app/experiments.hpp"
+#include "app/sim_config.hpp"
+#include "completion/extrusion/extrusion.hpp"
+#include "completion/surface/surface.hpp"
+#include "eval/eval.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+using results::TrialRecord;
+
+const std::vector<std::string> kColumns{
+    "object", "location", "trial", "view", "method", "kind", "points", "completed_points", "axis_angle_deg",
+    "axis_offset_mm", "accuracy_mm", "accuracy_median_mm", "accuracy_p95_mm", "completeness_mm", "chamfer_l1_mm",
+    "fscore_2mm", "fscore_5mm", "analysis_ms", "mesh_ms", "mesh_accuracy_mm", "mesh_completeness_mm",
+    "evaluations", "mesh_error"};
+
+struct AccuracySettings {
+  sim::KinectCamera camera;
+  sim::SensorOptions sensor;
+  sim::CutOptions cut;
+  perception::PerceptionOptions perception;
+  completion::RotationalOptions rotational;
+  std::vector<std::string> views, methods;
+  std::string mesh = "lathe";
+  int lathe_segments = 72;
+  completion::PoissonOptions poisson;
+  std::size_t eval_samples = 20000;
+};
+
+/// The observed cloud and where it is, for one trial: a cut (object frame) or a perceived frame.
+struct Observation {
+  Cloud cloud;        // with normals
+  Mesh truth;         // ground-truth mesh in the cloud's frame
+  std::optional<Line> true_axis;  // in the cloud's frame; unknown for scanned meshes
+  double mid_height;  // along the true axis, for the axis offset
+};
+
+Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t, const std::string& view) {
+  const LoadedObject& target = ctx.objects[t.object];
+  const io::GroundTruth& truth = target.spec.truth;
+  Observation o;
+  const double height = bounding_box(target.mesh.mesh.vertices).extents().z();
+  o.mid_height = 0.5 * height;
+  if (view == "cut") {
+    RandomStream rng = ctx.stream(t, "cut");
+    const sim::CutView cut = sim::cut_view(target.mesh.mesh, s.cut, s.sensor.noise, s.sensor, s.camera, rng);
+    o.cloud = perception::estimate_normals(cut.cloud.points, cut.viewpoint, s.perception.normal_neighbours);
+    o.truth = target.mesh.mesh;
+    o.true_axis = truth.axis;
+    return o;
+  }
+  const TableLocation location = table_location(t.location);
+  sim::Scene scene;
+  scene.add(target.spec.full_name(), target.mesh.mesh, location);
+  const sim::RayCaster caster(scene);
+  const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
+  const perception::Perception seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  const View* best = nullptr;
+  std::size_t overlap_best = 0;
+  for (const auto& p : seen.objects) {  // ground truth only says which cluster is the object
+    std::size_t overlap = 0;
+    for (std::size_t i = 0; i < p.view.mask.pixels.size(); ++i)
+      overlap += p.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == 1;
+    if (overlap > overlap_best) overlap_best = overlap, best = &p.view;
+  }
+  if (!best) throw std::runtime_error("perception found no cluster on the object");
+  o.cloud = best->cloud;
+  const Pose& T = scene.objects[0].world_T_object;
+  o.truth = transformed(target.mesh.mesh, T);
+  if (truth.axis) o.true_axis = Line{T * truth.axis->point, T.linear() * truth.axis->direction};
+  return o;
+}
+
+void set_surface_metrics(TrialRecord& r, const eval::SurfaceMetrics& m) {
+  r.set("accuracy_mm", m.accuracy.mean * 1e3);
+  r.set("accuracy_median_mm", m.accuracy.median * 1e3);
+  r.set("accuracy_p95_mm", m.accuracy.p95 * 1e3);
+  r.set("completeness_mm", m.completeness.mean * 1e3);
+  r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
+  r.set("fscore_2mm", m.fscore_at(0.002));
+  r.set("fscore_5mm", m.fscore_at(0.005));
+}
+
+TrialRecord accuracy_trial(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t) {
+  const auto slash = t.variant.find('/');
+  const std::string view = t.variant.substr(0, slash), method = t.variant.substr(slash + 1);
+  TrialRecord r;
+  r.set("view", view);
+  r.set("method", method);
+  // The stream key has no variant: every method of a trial sees the same observation.
+  Observation o;
+  try {
+    o = observe(ctx, s, t, view);
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.reason = e.what();
+    return r;
+  }
+  r.set("points", o.cloud.size());
+  eval::SurfaceMetricsOptions eo;
+  eo.ground_truth_samples = s.eval_samples;
+  RandomStream eval_rng = ctx.stream(t, "eval");
+  if (method == "visible-only") {
+    r.set("kind", "none");
+    set_surface_metrics(r, eval::compare_to_mesh(o.cloud.points, o.truth, eval_rng, eo));
+    return r;
+  }
+  RandomStream rng = ctx.stream(t, "extrusion");
+  Stopwatch analysis;
+  const completion::RotationalFit fit = completion::fit_rotational(o.cloud, s.rotational, rng);
+  r.set("analysis_ms", analysis.elapsed_ms());
+  r.set("kind", fit.found ? "rotational" : "none");
+  if (!fit.found) {
+    r.status = "failed";
+    r.reason = "no rotational extrusion: " + fit.reason;
+    return r;
+  }
+  r.set("evaluations", fit.evaluations);
+  r.set("completed_points", fit.completed.size());
+  if (o.true_axis) {
+    const double cos_angle = std::min(1.0, std::abs(fit.axis.direction.normalized().dot(o.true_axis->direction)));
+    r.set("axis_angle_deg", std::acos(cos_angle) * 180 / M_PI);
+    const Vec3 mid = o.true_axis->point + o.mid_height * o.true_axis->direction;
+    r.set("axis_offset_mm", fit.axis.distance(mid) * 1e3);
+  }
+  set_surface_metrics(r, eval::compare_to_mesh(fit.completed.points, o.truth, eval_rng, eo));
+  if (s.mesh != "none") {
+    // A mesh that cannot be built (e.g. a self-intersecting profile for the lathe) leaves the
+    // cloud's metrics standing: the row says why in `mesh_error`.
+    try {
+      Stopwatch mesh_clock;
+      const Mesh m = s.mesh == "lathe" ? completion::lathe_mesh(fit.axis, fit.profile, s.lathe_segments)
+                                       : completion::poisson_mesh(fit.completed, s.poisson, rng.next_u64());
+      r.set("mesh_ms", mesh_clock.elapsed_ms());
+      RandomStream mesh_rng = ctx.stream(t, "eval-mesh");
+      const eval::SurfaceMetrics mm = eval::compare_meshes(m, o.truth, mesh_rng, eo);
+      r.set("mesh_accuracy_mm", mm.accuracy.mean * 1e3);
+      r.set("mesh_completeness_mm", mm.completeness.mean * 1e3);
+    } catch (const std::exception& e) {
+      r.set("mesh_error", e.what());
+    }
+  }
+  return r;
+}
+
+std::string markdown(const ExperimentContext& ctx, const AccuracySettings& s) {
+  using results::format_number;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> groups;
+  for (const auto& o : ctx.objects) groups.push_back(o.spec.full_name());
+  groups.push_back("all");
+  for (const auto& view : s.views)
+    for (const auto& group : groups)
+      for (const auto& method : s.methods) {
+        std::vector<TrialRecord> subset;
+        std::size_t total = 0;
+        for (const auto& r : ctx.records)
+          if (r.text("view") == view && r.text("method") == method &&
+              (group == "all" || r.text("object") == group)) {
+            ++total;
+            subset.push_back(r);
+          }
+        if (!total) continue;
+        auto mean = [&](const char* c) { return results::summarize(subset, "", c, "mean").value; };
+        auto median = [&](const char* c) { return results::summarize(subset, "", c, "median").value; };
+        std::size_t ok = 0;
+        for (const auto& r : subset) ok += r.status == "ok";
+        rows.push_back({group, view, method, fmt::format("{}/{}", ok, total), format_number(median("axis_angle_deg"), 2),
+                        format_number(median("axis_offset_mm"), 2), format_number(mean("accuracy_mm"), 2),
+                        format_number(mean("completeness_mm"), 2), format_number(mean("chamfer_l1_mm"), 2),
+                        format_number(mean("fscore_5mm"), 3), format_number(median("analysis_ms"), 1),
+                        format_number(median("mesh_ms"), 1), group == "all" && method != "visible-only" ? "2 mm, 200 ms" : ""});
+      }
+  std::string md = fmt::format(
+      "# Accuracy of rotational extrusions ({})\n\n"
+      "The paper (§V-A): 30 % partial clouds of rotational meshes with Kinect-like holes and noise; \"an error "
+      "(distance of points to mesh) of 2mm\" (our accuracy: completed points → true mesh) and \"on average 200ms\" "
+      "of analysis. Axis errors are medians; surface metrics means over the trials with status ok; seed {}, "
+      "{} mesh.\n\n",
+      ctx.name(), ctx.seed(), s.mesh);
+  md += results::markdown_table({"object", "view", "method", "ok", "axis (deg)", "axis (mm)", "accuracy (mm)",
+                                 "completeness (mm)", "Chamfer-L1 (mm)", "F@5mm", "analysis (ms)", "mesh (ms)",
+                                 "paper"},
+                                rows);
+  return md;
+}
+
+std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection& config) {
+  AccuracySettings s;
+  s.camera = read_camera(config);
+  s.sensor = read_sensor(config);
+  s.cut = read_cut(config);
+  s.perception = read_perception(config);
+  const io::ConfigSection a = config.section("accuracy", "options of the accuracy experiment");
+  s.views = a.strings("views", {"cut"}, "cut (the paper's protocol) and/or kinect (a simulated frame at each location)");
+  for (const auto& v : s.views)
+    if (v != "cut" && v != "kinect") a.fail("views", "'" + v + "' is not one of cut, kinect");
+  s.methods = a.strings("methods", {"extrusion", "visible-only"}, "extrusion and/or visible-only (the observed points alone)");
+  for (const auto& m : s.methods)
+    if (m != "extrusion" && m != "visible-only") a.fail("methods", "'" + m + "' is not one of extrusion, visible-only");
+  s.mesh = a.string("mesh", "lathe", "mesh of the completion: lathe (the profile revolved), poisson (CGAL) or none",
+                    {"lathe", "poisson", "none"});
+  s.lathe_segments = int(a.integer("lathe_segments", 72, "facets around the axis of the lathe mesh", 8, 4096));
+  s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
+  const io::ConfigSection e = config.section("extrusion", "rotational extrusion analysis (paper §III-B)");
+  completion::RotationalOptions& ro = s.rotational;
+  ro.pairs = int(e.integer("pairs", ro.pairs, "normal-line pair hypotheses", 10, 10000000));
+  ro.grid_cells = int(e.integer("grid_cells", ro.grid_cells, "cells a side of the (r, h) density grid (5-30 in the paper)", 2, 1000));
+  ro.energy = e.string("energy", ro.energy, "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"});
+  ro.hill_climbing.max_evaluations = int(e.integer("max_evaluations", ro.hill_climbing.max_evaluations,
+      "energy evaluations of the hill climbing (0: the RANSAC axis alone)", 0, 10000000));
+  return [s](ExperimentContext& ctx) {
+    std::vector<std::string> variants;
+    for (const auto& v : s.views)
+      for (const auto& m : s.methods) variants.push_back(v + "/" + m);
+    std::vector<TrialSpec> trials;
+    for (const TrialSpec& t : ctx.all_trials(variants)) {
+      // The cut protocol places nothing on the table: one location suffices.
+      if (t.variant.rfind("cut/", 0) == 0 && t.location != ctx.locations.front()) continue;
+      trials.push_back(t);
+    }
+    ctx.run_trials(trials, [&](const TrialSpec& t) { return accuracy_trial(ctx, s, t); });
+    for (const auto& view : s.views)
+      for (const auto& method : s.methods) {
+        std::vector<TrialRecord> subset;
+        for (const auto& r : ctx.records)
+          if (r.text("view") == view && r.text("method") == method) subset.push_back(r);
+        const std::string group = view + "/" + method;
+        for (const char* metric : {"accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_2mm", "fscore_5mm"}) {
+          auto e = results::summarize(subset, group, metric, "mean");
+          if (e.count) ctx.summaries.push_back(e);
+        }
+        for (const char* metric : {"axis_angle_deg", "axis_offset_mm"}) {
+          auto e = results::summarize(subset, group, metric, "median");
+          if (e.count) ctx.summaries.push_back(e);
+        }
+        for (const char* metric : {"analysis_ms", "mesh_ms"}) {
+          auto e = results::summarize(subset, group, metric, "median");
+          if (e.count) ctx.summaries.push_back(e);
+        }
+      }
+    ctx.write_output("accuracy.csv", results::to_csv(ctx.records, kColumns));
+    ctx.write_output("accuracy.md", markdown(ctx, s));
+  };
+}
+
+}  // namespace
+
+Experiment accuracy_experiment() {
+  return {"accuracy", "the paper's accuracy experiment (§V-A): rotational extrusions on 30 % cuts and Kinect "
+          "frames, with visible-only rows", true, prepare_accuracy};
+}
+
+}  // namespace symgrasp::app
