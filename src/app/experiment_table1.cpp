@@ -225,8 +225,9 @@ std::string markdown(const ExperimentContext& ctx, const Table1Settings& s) {
       "Fit time in seconds per placement (the `symmetry` time includes the mirror-plane search, as in the "
       "paper), our average, the paper's average, and the mean accuracy (fitted surface → true mesh) and "
       "completeness (true surface → fitted mesh) in mm over the placements. Simulated Kinect, noise model `{}`, "
-      "seed {}; {} threads (times are wall-clock per trial while other trials run).\n\n",
-      ctx.name(), s.sensor.noise.model, ctx.seed(), ctx.threads());
+      "seed {}; {}.\n\n",
+      ctx.name(), s.sensor.noise.model, ctx.seed(),
+      ctx.threads() == 1 ? "one trial at a time" : fmt::format("{} threads: times are wall-clock while other trials run", ctx.threads()));
   md += results::markdown_table({"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
                                  "paper avg (s)", "accuracy (mm)", "completeness (mm)"},
                                 rows);
