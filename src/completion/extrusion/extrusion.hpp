@@ -244,4 +244,98 @@ double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, 
 // Linear extrusion (linear.cpp) — declarations follow below this line.
 // =============================================================================================
 
+/// Settings of `fit_linear`. Lengths in metres, angles in degrees where the name says so.
+struct LinearOptions {
+  /// Random point pairs drawn; a pair whose normals agree votes for their mean direction.
+  /// Default 3000.
+  int pairs = 3000;
+  /// A pair votes when its normals make an angle below this (degrees). Default 5.
+  double normal_agreement_deg = 5.0;
+  /// Votes are clustered on the sphere with antipodal directions identified: a cluster holds the
+  /// votes within this angle of its centre (degrees). Default 10.
+  double cluster_angle_deg = 10.0;
+  /// A cluster is kept when it holds at least this share of the POINTS (its round's points within
+  /// cluster_angle_deg). Default 0.05.
+  double min_cluster_share = 0.05;
+  /// At most this many clusters (a box gives up to 3 up to sign). Default 6.
+  int max_clusters = 6;
+  /// A point's normal is "perpendicular to the axis" (a wall point) when it is within this angle
+  /// of perpendicular, and "parallel" (a cap point) when within this angle of parallel (degrees).
+  /// Default 10.
+  double perpendicular_tolerance_deg = 10.0;
+  /// Supporting plane (normal up). When given (or `up` is): among the axes that explain the
+  /// points equally well (a box: any face normal), the one closest to up is chosen; a near-
+  /// horizontal axis gets the profile's v = up (as io::GroundTruth::profile, u = v × axis) and,
+  /// with `table`, the profile is extended down to the table (objects rest on it) and a
+  /// near-vertical axis' extent down to it.
+  std::optional<Plane> table;
+  /// Up hint without a table offset (used when `table` is not set).
+  std::optional<Vec3> up;
+  /// Profile completion: "hull" = convex hull of the projected points (default: the household
+  /// objects' cross-sections are convex and a cap or two walls already bound them); "mirror" =
+  /// the projected points plus their reflection about the best symmetry line of the 2-D profile
+  /// (the line whose reflection lands most points within `mirror_tolerance` of observed ones),
+  /// then the hull.
+  std::string profile = "hull";
+  /// Matching distance of the mirror-line search (m). Default 0.003.
+  double mirror_tolerance = 0.003;
+  /// Noise trimming: before the hull, points among the extreme `trim_share` of the projections
+  /// along any of 36 directions are left out; the extent along the axis uses the same quantiles.
+  /// Default 0.002 (0 keeps all).
+  double trim_share = 0.0005;
+  /// Douglas–Peucker simplification tolerance of the completed polygon (m). Default 0.001.
+  double simplify = 0.001;
+  /// Grid spacing of the completed cloud's samples on walls and caps (m). Default 0.003.
+  double sample_spacing = 0.003;
+  /// Fewest points and votes; below it the fit reports found = false. Default 30.
+  int min_support = 30;
+};
+
+/// Result of `fit_linear`.
+struct LinearFit {
+  bool found = false;
+  std::string reason;            ///< why not found ("" when found)
+  /// Cluster directions (unit, sign: toward the points' normals), by decreasing support; a box
+  /// gives up to 3 (opposite faces are one direction up to sign).
+  std::vector<Vec3> face_normals;
+  std::vector<int> cluster_votes;   ///< votes of each face_normals entry's mode, in its round
+  std::vector<int> cluster_points;  ///< points within cluster_angle_deg of each, removed in its round
+  int votes = 0;                    ///< pairs that voted in the first round
+  Vec3 axis = Vec3::UnitZ();     ///< extrusion direction (unit), perpendicular to the walls' normals
+  /// z = axis; the profile polygon lives in its x-y plane (w = z coordinate along the axis).
+  Pose world_T_profile = Pose::Identity();
+  std::vector<Vec2> polygon;     ///< completed profile, counter-clockwise, profile frame (m)
+  double w_min = 0, w_max = 0;   ///< extent along the axis (m), profile frame
+  /// Share of the points whose normal is perpendicular to the axis within the tolerance.
+  double quality = 0;
+  /// Share of the points whose normal is perpendicular OR parallel (caps) to the axis.
+  double explained = 0;
+  Cloud completed;               ///< the prism's walls and caps sampled, outward normals, world frame
+  double analysis_ms = 0;
+};
+
+/// \brief Linear extrusion of a partial cloud (paper §III-B last paragraphs, Fig. 6; DESIGN §8).
+///
+/// 1. Votes, in rounds: `pairs` random pairs of the points not yet explained; a pair whose
+///    normals agree within normal_agreement_deg votes for their mean direction.
+/// 2. Clusters: the round's densest vote (most votes within cluster_angle_deg, antipodes
+///    identified; the first 500 votes are the seeds) gives a direction, re-estimated as the mean
+///    normal of the remaining points within normal_agreement_deg of it; the points within
+///    cluster_angle_deg of it leave, and the next round votes among the rest, until a cluster
+///    holds under min_cluster_share of the points (votes grow with the square of a face's share:
+///    one vote threshold over all faces would drop small ones).
+/// 3. Axis: candidates are the cluster directions and the cross products of non-parallel pairs
+///    (a prism whose caps are unseen). A candidate explains a point whose normal is perpendicular
+///    (wall) or parallel (cap) to it; among candidates explaining within 0.05 of the best, the one
+///    closest to up (if given) or with the most wall points wins. Refined as the smallest
+///    eigenvector of Σ_wall n nᵀ + Σ_cap (I − n nᵀ).
+/// 4. Profile: points projected along the axis, completed (`profile`), extruded over the
+///    observed extent [w_min, w_max], and sampled into `completed` (walls and caps).
+/// Deterministic for a given stream (the pair draws are its only random use).
+/// \param cloud_with_normals observed points (m) with unit normals facing the sensor.
+/// \return found = false with a reason for missing normals, too few points or votes, no cluster,
+///         no axis, or a degenerate profile.
+/// \throws std::invalid_argument for an unknown `profile` mode.
+LinearFit fit_linear(const Cloud& cloud_with_normals, const LinearOptions& options, RandomStream& rng);
+
 }  // namespace symgrasp::completion
