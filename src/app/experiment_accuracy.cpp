@@ -22,7 +22,7 @@ const std::vector<std::string> kColumns{
     "object", "location", "trial", "view", "method", "kind", "points", "completed_points", "axis_angle_deg",
     "axis_offset_mm", "accuracy_mm", "accuracy_median_mm", "accuracy_p95_mm", "completeness_mm", "chamfer_l1_mm",
     "fscore_2mm", "fscore_5mm", "analysis_ms", "mesh_ms", "mesh_accuracy_mm", "mesh_completeness_mm",
-    "evaluations", "mesh_error"};
+    "evaluations", "rotational_score", "linear_score", "mesh_error"};
 
 struct AccuracySettings {
   sim::KinectCamera camera;
@@ -30,6 +30,8 @@ struct AccuracySettings {
   sim::CutOptions cut;
   perception::PerceptionOptions perception;
   completion::RotationalOptions rotational;
+  completion::LinearOptions linear;
+  completion::ExtrusionChoiceOptions choice;
   std::vector<std::string> views, methods;
   std::string mesh = "lathe";
   int lathe_segments = 72;
@@ -117,30 +119,40 @@ TrialRecord accuracy_trial(ExperimentContext& ctx, const AccuracySettings& s, co
   }
   RandomStream rng = ctx.stream(t, "extrusion");
   Stopwatch analysis;
-  const completion::RotationalFit fit = completion::fit_rotational(o.cloud, s.rotational, rng);
+  const completion::ExtrusionChoice choice =
+      completion::choose_extrusion(o.cloud, s.rotational, s.linear, s.choice, rng);
   r.set("analysis_ms", analysis.elapsed_ms());
-  r.set("kind", fit.found ? "rotational" : "none");
-  if (!fit.found) {
+  r.set("kind", choice.kind);
+  r.set("rotational_score", choice.rotational_score);
+  r.set("linear_score", choice.linear_score);
+  if (choice.kind == "none") {
     r.status = "failed";
-    r.reason = "no rotational extrusion: " + fit.reason;
+    r.reason = "no extrusion explains the cloud (rotational: " +
+               (choice.rotational.found ? fmt::format("{:.2f} of the normals", choice.rotational_score) : choice.rotational.reason) +
+               "; linear: " + (choice.linear.found ? fmt::format("{:.2f}", choice.linear_score) : choice.linear.reason) + ")";
     return r;
   }
-  r.set("evaluations", fit.evaluations);
-  r.set("completed_points", fit.completed.size());
+  const bool rotational = choice.kind == "rotational";
+  const Line axis = rotational ? choice.rotational.axis
+                               : Line{choice.linear.world_T_profile.translation(), choice.linear.axis};
+  r.set("evaluations", rotational ? choice.rotational.evaluations : 0);
+  r.set("completed_points", choice.completed.size());
   if (o.true_axis) {
-    const double cos_angle = std::min(1.0, std::abs(fit.axis.direction.normalized().dot(o.true_axis->direction)));
+    const double cos_angle = std::min(1.0, std::abs(axis.direction.normalized().dot(o.true_axis->direction)));
     r.set("axis_angle_deg", std::acos(cos_angle) * 180 / M_PI);
     const Vec3 mid = o.true_axis->point + o.mid_height * o.true_axis->direction;
-    r.set("axis_offset_mm", fit.axis.distance(mid) * 1e3);
+    if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
   }
-  set_surface_metrics(r, eval::compare_to_mesh(fit.completed.points, o.truth, eval_rng, eo));
+  set_surface_metrics(r, eval::compare_to_mesh(choice.completed.points, o.truth, eval_rng, eo));
   if (s.mesh != "none") {
     // A mesh that cannot be built (e.g. a self-intersecting profile for the lathe) leaves the
     // cloud's metrics standing: the row says why in `mesh_error`.
     try {
       Stopwatch mesh_clock;
-      const Mesh m = s.mesh == "lathe" ? completion::lathe_mesh(fit.axis, fit.profile, s.lathe_segments)
-                                       : completion::poisson_mesh(fit.completed, s.poisson, rng.next_u64());
+      const Mesh m = s.mesh == "poisson" ? completion::poisson_mesh(choice.completed, s.poisson, rng.next_u64())
+                     : rotational ? completion::lathe_mesh(choice.rotational.axis, choice.rotational.profile, s.lathe_segments)
+                                  : completion::extrusion_mesh(choice.linear.world_T_profile, choice.linear.polygon,
+                                                               choice.linear.w_min, choice.linear.w_max);
       r.set("mesh_ms", mesh_clock.elapsed_ms());
       RandomStream mesh_rng = ctx.stream(t, "eval-mesh");
       const eval::SurfaceMetrics mm = eval::compare_meshes(m, o.truth, mesh_rng, eo);
@@ -208,7 +220,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   s.methods = a.strings("methods", {"extrusion", "visible-only"}, "extrusion and/or visible-only (the observed points alone)");
   for (const auto& m : s.methods)
     if (m != "extrusion" && m != "visible-only") a.fail("methods", "'" + m + "' is not one of extrusion, visible-only");
-  s.mesh = a.string("mesh", "lathe", "mesh of the completion: lathe (the profile revolved), poisson (CGAL) or none",
+  s.mesh = a.string("mesh", "lathe", "mesh of the completion: lathe (the profile revolved, or the prism of a linear "
+                    "extrusion), poisson (CGAL) or none",
                     {"lathe", "poisson", "none"});
   s.lathe_segments = int(a.integer("lathe_segments", 72, "facets around the axis of the lathe mesh", 8, 4096));
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
@@ -219,6 +232,11 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   ro.energy = e.string("energy", ro.energy, "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"});
   ro.hill_climbing.max_evaluations = int(e.integer("max_evaluations", ro.hill_climbing.max_evaluations,
       "energy evaluations of the hill climbing (0: the RANSAC axis alone)", 0, 10000000));
+  s.choice.min_explained = e.number("min_explained", s.choice.min_explained,
+      "a kind of extrusion must explain this share of the normals", 0.0, 1.0);
+  s.choice.rotational_margin = e.number("rotational_margin", s.choice.rotational_margin,
+      "rotational wins ties within this share (a cylinder is also a prism)", 0.0, 1.0);
+  s.linear.table = Plane{Vec3::UnitZ(), 0.0};
   return [s](ExperimentContext& ctx) {
     std::vector<std::string> variants;
     for (const auto& v : s.views)

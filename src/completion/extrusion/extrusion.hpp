@@ -339,3 +339,41 @@ struct LinearFit {
 LinearFit fit_linear(const Cloud& cloud_with_normals, const LinearOptions& options, RandomStream& rng);
 
 }  // namespace symgrasp::completion
+
+// =============================================================================================
+// Choice between rotational, linear and no extrusion (choice.cpp).
+// =============================================================================================
+
+namespace symgrasp::completion {
+
+/// \brief Share of points whose normal lies within `tolerance_deg` of the meridian plane through
+/// the axis and the point: 1 for a noiseless surface of revolution about `axis`. Points within
+/// 1 mm of the axis count as explained (their meridian plane is undefined).
+double rotational_explained(const Cloud& cloud_with_normals, const Line& axis, double tolerance_deg = 10.0);
+
+struct ExtrusionChoiceOptions {
+  double min_explained = 0.5;       ///< a kind must explain at least this share of the normals
+  double rotational_margin = 0.05;  ///< rotational wins ties within this (a cylinder is also a prism)
+  double tolerance_deg = 15.0;      ///< normal tolerance of rotational_explained (normals re-estimated
+                                    ///< from 1 mm-noise clouds scatter by about 10°)
+};
+
+/// Both analyses of one cloud and the kind whose fit explains the normals best.
+struct ExtrusionChoice {
+  std::string kind = "none";  ///< "rotational" | "linear" | "none"
+  double rotational_score = 0, linear_score = 0;  ///< shares of normals explained (0 when not found)
+  RotationalFit rotational;
+  LinearFit linear;
+  /// The chosen completion (the input points for "none").
+  Cloud completed;
+};
+
+/// \brief Runs fit_rotational and fit_linear and chooses by the share of normals each explains
+/// (DESIGN §8, issue "choice"): rotational when it explains at least `min_explained` and no less
+/// than the linear score minus `rotational_margin`; else linear when it explains at least
+/// `min_explained`; else none.
+ExtrusionChoice choose_extrusion(const Cloud& cloud_with_normals, const RotationalOptions& rotational,
+                                 const LinearOptions& linear, const ExtrusionChoiceOptions& options,
+                                 RandomStream& rng);
+
+}  // namespace symgrasp::completion

@@ -236,3 +236,35 @@ TEST(FitLinear, ReportsWhyNothingWasFound) {
   bad.profile = "spline";
   EXPECT_THROW(fit_linear(few, bad, rng), std::invalid_argument);
 }
+
+// The choice between rotational, linear and no extrusion, on exact surface samples seen from one
+// side: a can is a surface of revolution (and also a prism: rotational must win the tie), a box
+// only a prism, and a sphere explains every axis through its centre.
+TEST(ExtrusionChoice, CansAreRotationalBoxesLinear) {
+  using namespace symgrasp;
+  auto front = [](const Mesh& m, const std::string& key) {
+    RandomStream rng(StreamKey{5, "test", key, "-", 0, "samples"});
+    const Cloud all = eval::sample_surface(m, 12000, rng);
+    const Vec3 eye(0.6, 0.35, 0.45);
+    Cloud out;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.normals[i].dot((eye - all.points[i]).normalized()) > 0.17) {  // within 80° of the view
+        out.points.push_back(all.points[i]);
+        out.normals.push_back(all.normals[i]);
+      }
+    return out;
+  };
+  const Mesh can = make_revolved_profile({{0, 0}, {0.033, 0}, {0.033, 0.12}, {0, 0.12}}, 96);
+  const Mesh box = make_extruded_polygon({{-0.05, -0.02}, {0.05, -0.02}, {0.05, 0.02}, {-0.05, 0.02}}, 0.15);
+  completion::RotationalOptions ro;
+  completion::LinearOptions lo;
+  lo.table = Plane{Vec3::UnitZ(), 0.0};
+  const completion::ExtrusionChoiceOptions co;
+  RandomStream r1(StreamKey{5, "test", "can", "-", 0, "choice"}), r2(StreamKey{5, "test", "box", "-", 0, "choice"});
+  const auto c_can = completion::choose_extrusion(front(can, "can"), ro, lo, co, r1);
+  const auto c_box = completion::choose_extrusion(front(box, "box"), ro, lo, co, r2);
+  EXPECT_EQ(c_can.kind, "rotational") << c_can.rotational_score << " vs " << c_can.linear_score;
+  EXPECT_EQ(c_box.kind, "linear") << c_box.rotational_score << " vs " << c_box.linear_score;
+  EXPECT_GT(c_can.rotational_score, 0.9);  // exact samples: every normal lies in its meridian plane
+  EXPECT_LT(c_box.rotational_score, c_box.linear_score);
+}
