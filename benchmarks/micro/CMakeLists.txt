@@ -13,3 +13,8 @@ set_target_properties(bench_raycast PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE
 add_executable(bench_superquadric bench_superquadric.cpp)
 target_link_libraries(bench_superquadric PRIVATE benchmark::benchmark symgrasp::superquadric)
 set_target_properties(bench_superquadric PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# Rotational extrusion analysis time against points; grid energy against exact KDE.
+add_executable(bench_extrusion bench_extrusion.cpp)
+target_link_libraries(bench_extrusion PRIVATE benchmark::benchmark symgrasp::extrusion symgrasp::sim symgrasp::perception)
+set_target_properties(bench_extrusion PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 
 #include "app/app.hpp"
+#include "completion/extrusion/extrusion.hpp"
 #include "completion/superquadric/superquadric.hpp"
+#include "completion/surface/surface.hpp"
 #include "completion/symmetry/symmetry.hpp"
 #include "perception/perception.hpp"
 
@@ -58,11 +60,53 @@ Json superquadric_method(const View& view, const CompleteOptions& options, const
   return params;
 }
 
+Json extrusion_method(const View& view, const CompleteOptions&, const fs::path& out) {
+  Json params = Json::object();
+  params["method"] = "extrusion";
+  params["points"] = view.cloud.size();
+  completion::LinearOptions linear;
+  linear.table = view.table;
+  RandomStream rng(StreamKey{1, "complete", "cloud", "-", 0, "extrusion"});
+  Stopwatch clock;
+  const completion::ExtrusionChoice choice =
+      completion::choose_extrusion(view.cloud, completion::RotationalOptions{}, linear, {}, rng);
+  params["analysis_ms"] = clock.elapsed_ms();
+  params["kind"] = choice.kind;
+  params["rotational_score"] = choice.rotational_score;
+  params["linear_score"] = choice.linear_score;
+  if (choice.kind == "none")
+    throw InputError("no extrusion explains the cloud (rotational " + std::to_string(choice.rotational_score) +
+                     ", linear " + std::to_string(choice.linear_score) + " of the normals)");
+  Mesh mesh;
+  if (choice.kind == "rotational") {
+    const auto& f = choice.rotational;
+    params["axis_point_m"] = vec_json(f.axis.point);
+    params["axis_direction"] = vec_json(f.axis.direction);
+    Json profile = Json::array();
+    for (const Vec2& p : f.profile) profile.push_back(Json(Json::Array{p.x(), p.y()}));
+    params["profile_rh_m"] = profile;
+    mesh = completion::lathe_mesh(f.axis, f.profile, 72);
+  } else {
+    const auto& f = choice.linear;
+    params["axis_direction"] = vec_json(f.axis);
+    params["profile_origin_m"] = vec_json(f.world_T_profile.translation());
+    Json polygon = Json::array();
+    for (const Vec2& p : f.polygon) polygon.push_back(Json(Json::Array{p.x(), p.y()}));
+    params["profile_uv_m"] = polygon;
+    params["extent_m"] = Json(Json::Array{f.w_min, f.w_max});
+    mesh = completion::extrusion_mesh(f.world_T_profile, f.polygon, f.w_min, f.w_max);
+  }
+  io::write_cloud_ply(choice.completed, out / "completed.ply");
+  io::write_mesh_ply(mesh, out / "mesh.ply");
+  return params;
+}
+
 }  // namespace
 
 const std::vector<CompletionMethod>& completion_methods() {
   static const std::vector<CompletionMethod> methods = {
       {"superquadric", "symmetry mirroring (Bohg et al. 2011) + superquadric fit (paper §III-A)", superquadric_method},
+      {"extrusion", "rotational or linear extrusion, whichever explains the normals (paper §III-B)", extrusion_method},
   };
   return methods;
 }

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   std::string symmetry = "on";
   auto* complete_cmd = cli.add_subcommand("complete", "complete a cloud from a file (PLY, PCD or text x y z [nx ny nz])");
   complete_cmd->add_option("--cloud", complete.cloud, "the partial cloud")->required()->check(CLI::ExistingFile);
-  complete_cmd->add_option("--method", complete.method, "completion method (superquadric)");
+  complete_cmd->add_option("--method", complete.method, "completion method: superquadric | extrusion");
   complete_cmd->add_option("--symmetry", symmetry, "mirror before fitting: on | off")->check(CLI::IsMember({"on", "off"}));
   complete_cmd->add_option("--viewpoint", viewpoint, "sensor position X,Y,Z in the cloud's frame (default 0,0,0)")
       ->delimiter(',')->expected(3);

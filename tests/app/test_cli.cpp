@@ -231,6 +231,12 @@ TEST(Cli, CompleteACloudFromAFileWithAndWithoutSymmetry) {
     for (const Json& a : axes) EXPECT_GT(a.as_number(), 0.0);
     EXPECT_EQ(p.find("symmetry") != nullptr, std::string(symmetry) == "on");
   }
+  // The same box through the extrusion method: a box is a linear extrusion.
+  const BenchRun e = bench("complete --cloud " + cloud.string() + " --method extrusion --viewpoint=-0.15,0,0.75 --out " +
+                           (d / "out_extrusion").string());
+  ASSERT_EQ(e.code, 0) << e.output;
+  EXPECT_EQ(Json::parse_file(d / "out_extrusion" / "parameters.json").find("kind")->as_string(), "linear");
+  EXPECT_TRUE(fs::exists(d / "out_extrusion" / "mesh.ply"));
   EXPECT_EQ(bench("complete --cloud " + cloud.string() + " --method nonsense --out " + (d / "x").string()).code, 2);
   const fs::path few = write(d / "few.txt", "0 0 0\n1 0 0\n0 1 0\n");
   const BenchRun r = bench("complete --cloud " + few.string() + " --out " + (d / "y").string());
