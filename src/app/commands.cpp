@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/app.hpp"
+#include "app/exit_codes.hpp"
 
 namespace symgrasp::app {
 
@@ -66,7 +67,7 @@ int list_command(const std::string& what, const std::optional<fs::path>& meshes)
 }
 
 int check_command(const fs::path& baseline_path, const fs::path& results_path, bool update, const std::string& reason) {
-  try {
+  return run_verb([&] {
     const results::Json doc = results::Json::parse_file(results_path);
     const std::vector<results::SummaryEntry> measured = results::read_summaries(doc, results_path.string());
     if (update) {
@@ -102,13 +103,7 @@ int check_command(const fs::path& baseline_path, const fs::path& results_path, b
     std::cout << (report.improved() ? "verdict: ok, with improvements: update the baseline (bench check --update)\n"
                                     : "verdict: ok\n");
     return int(ExitCode::kOk);
-  } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
-    return int(ExitCode::kBadInput);
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return int(ExitCode::kInternal);
-  }
+  });
 }
 
 }  // namespace symgrasp::app

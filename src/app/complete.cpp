@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "app/app.hpp"
+#include "app/exit_codes.hpp"
 #include "completion/extrusion/extrusion.hpp"
 #include "completion/superquadric/superquadric.hpp"
 #include "completion/surface/surface.hpp"
@@ -112,7 +113,7 @@ const std::vector<CompletionMethod>& completion_methods() {
 }
 
 int complete_command(const CompleteOptions& options) {
-  try {
+  return run_verb([&] {
     const CompletionMethod* method = nullptr;
     std::string names;
     for (const auto& m : completion_methods()) {
@@ -135,13 +136,7 @@ int complete_command(const CompleteOptions& options) {
     write_file_atomic((options.out / "parameters.json").string(), params.dump() + "\n");
     spdlog::info("wrote {}/parameters.json, completed.ply, mesh.ply", options.out.string());
     return int(ExitCode::kOk);
-  } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
-    return int(ExitCode::kBadInput);
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return int(ExitCode::kInternal);
-  }
+  });
 }
 
 }  // namespace symgrasp::app

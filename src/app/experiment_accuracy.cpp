@@ -67,14 +67,7 @@ Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const Tri
   const sim::RayCaster caster(scene);
   const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
   const perception::Perception seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
-  const View* best = nullptr;
-  std::size_t overlap_best = 0;
-  for (const auto& p : seen.objects) {  // ground truth only says which cluster is the object
-    std::size_t overlap = 0;
-    for (std::size_t i = 0; i < p.view.mask.pixels.size(); ++i)
-      overlap += p.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == 1;
-    if (overlap > overlap_best) overlap_best = overlap, best = &p.view;
-  }
+  const View* best = object_view(seen, frame.clean.object_id, 1);  // Scene::objects[0]
   if (!best) throw std::runtime_error("perception found no cluster on the object");
   o.cloud = best->cloud;
   const Pose& T = scene.objects[0].world_T_object;

@@ -53,15 +53,9 @@ TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, cons
   const double perception_ms = perception_clock.elapsed_ms();
 
   // Ground truth is used here only to say which cluster is the object under test.
-  std::size_t object_pixels = 0, best_overlap = 0;
-  const View* view = nullptr;
+  std::size_t object_pixels = 0;
   for (int id : frame.clean.object_id.pixels) object_pixels += id == target_id;
-  for (const auto& o : seen.objects) {
-    std::size_t overlap = 0;
-    for (std::size_t i = 0; i < o.view.mask.pixels.size(); ++i)
-      overlap += o.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == target_id;
-    if (overlap > best_overlap) best_overlap = overlap, view = &o.view;
-  }
+  const View* view = object_view(seen, frame.clean.object_id, target_id);
   // Measured noise against the model's prediction on the same pixels (incidence from the clean
   // render's normals).
   double sum2 = 0, model2 = 0;

@@ -99,14 +99,7 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
     r.reason = e.what();
     return r;
   }
-  const View* view = nullptr;
-  std::size_t best = 0;
-  for (const auto& o : seen.objects) {  // ground truth only says which cluster is the object
-    std::size_t overlap = 0;
-    for (std::size_t i = 0; i < o.view.mask.pixels.size(); ++i)
-      overlap += o.view.mask.pixels[i] && frame.clean.object_id.pixels[i] == 1;
-    if (overlap > best) best = overlap, view = &o.view;
-  }
+  const View* view = object_view(seen, frame.clean.object_id, 1);  // Scene::objects[0]
   if (!view) {
     r.status = "failed";
     r.reason = "perception found no cluster on the object";

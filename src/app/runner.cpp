@@ -8,11 +8,12 @@
 #include <fmt/format.h>
 
 #include "app/app.hpp"
+#include "app/exit_codes.hpp"
 
 namespace symgrasp::app {
 
 int run_command(const RunOptions& options) {
-  try {
+  return run_verb([&] {
     const Stopwatch wall;
     const io::ConfigSection config = io::ConfigSection::load_file(options.config);
     const std::string name = config.string("name", options.config.stem().string(),
@@ -94,13 +95,7 @@ int run_command(const RunOptions& options) {
     spdlog::info("{} trials, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), failed, run.wall_ms,
                  fmt::join(ctx.outputs(), ", "));
     return int(ExitCode::kOk);
-  } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
-    return int(ExitCode::kBadInput);
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return int(ExitCode::kInternal);
-  }
+  });
 }
 
 }  // namespace symgrasp::app

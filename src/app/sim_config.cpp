@@ -86,6 +86,17 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config) {
   return o;
 }
 
+const View* object_view(const perception::Perception& seen, const Image<int>& object_id, int id) {
+  const View* best = nullptr;
+  std::size_t best_overlap = 0;
+  for (const auto& o : seen.objects) {
+    std::size_t overlap = 0;
+    for (std::size_t i = 0; i < o.view.mask.pixels.size(); ++i) overlap += o.view.mask.pixels[i] && object_id.pixels[i] == id;
+    if (overlap > best_overlap) best_overlap = overlap, best = &o.view;
+  }
+  return best;
+}
+
 std::vector<ClutterSpec> read_clutter(const io::ConfigSection& config) {
   std::vector<ClutterSpec> out;
   for (const auto& item : config.list("clutter", "other objects on the table: {object: dataset/name, location: C4, yaw_deg: 0}")) {

@@ -17,6 +17,10 @@ sim::CutOptions read_cut(const io::ConfigSection& config);
 /// `perception:` table RANSAC, clustering, normals, downsampling.
 perception::PerceptionOptions read_perception(const io::ConfigSection& config);
 
+/// The perceived View that covers most pixels of scene object `object_id` in the clean render's id
+/// image (ground truth used only to say which cluster is the object under test); nullptr if none.
+const View* object_view(const perception::Perception& seen, const Image<int>& object_id, int id);
+
 /// One clutter object of `clutter:` (dataset reference and where it stands).
 struct ClutterSpec {
   std::string object;  ///< dataset reference, e.g. household/soup_can
