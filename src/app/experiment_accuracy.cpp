@@ -24,7 +24,15 @@ const std::vector<std::string> kColumns{
     "fscore_2mm", "fscore_5mm", "analysis_ms", "mesh_ms", "mesh_accuracy_mm", "mesh_completeness_mm",
     "evaluations", "rotational_score", "linear_score", "mesh_error"};
 
+/// One configuration of the extrusion pipeline; several of them make an ablation.
+struct ExtrusionVariant {
+  std::string name = "extrusion";
+  completion::RotationalOptions rotational;
+  std::string mesh = "lathe";
+};
+
 struct AccuracySettings {
+  std::vector<ExtrusionVariant> variants;  // the methods other than visible-only
   sim::KinectCamera camera;
   sim::SensorOptions sensor;
   sim::CutOptions cut;
@@ -36,6 +44,7 @@ struct AccuracySettings {
   std::string mesh = "lathe";
   int lathe_segments = 72;
   completion::PoissonOptions poisson;
+  std::size_t poisson_max_points = 20000;
   std::size_t eval_samples = 20000;
 };
 
@@ -76,6 +85,19 @@ Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const Tri
   return o;
 }
 
+// Every k-th point, so that Poisson sees at most `max_points` (revolved clouds hold 72 copies
+// of the profile: Poisson on 300k points takes 15 s and gains nothing over 20k).
+Cloud thinned(const Cloud& c, std::size_t max_points) {
+  if (max_points == 0 || c.size() <= max_points) return c;
+  const std::size_t stride = (c.size() + max_points - 1) / max_points;
+  Cloud out;
+  for (std::size_t i = 0; i < c.size(); i += stride) {
+    out.points.push_back(c.points[i]);
+    if (c.has_normals()) out.normals.push_back(c.normals[i]);
+  }
+  return out;
+}
+
 void set_surface_metrics(TrialRecord& r, const eval::SurfaceMetrics& m) {
   r.set("accuracy_mm", m.accuracy.mean * 1e3);
   r.set("accuracy_median_mm", m.accuracy.median * 1e3);
@@ -86,7 +108,24 @@ void set_surface_metrics(TrialRecord& r, const eval::SurfaceMetrics& m) {
   r.set("fscore_5mm", m.fscore_at(0.005));
 }
 
+TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t);
+
+/// One row; a failure anywhere keeps the row's view and method so that tables can place it.
 TrialRecord accuracy_trial(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t) {
+  try {
+    return accuracy_trial_body(ctx, s, t);
+  } catch (const std::exception& e) {
+    const auto slash = t.variant.find('/');
+    TrialRecord r;
+    r.set("view", t.variant.substr(0, slash));
+    r.set("method", t.variant.substr(slash + 1));
+    r.status = "failed";
+    r.reason = e.what();
+    return r;
+  }
+}
+
+TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t) {
   const auto slash = t.variant.find('/');
   const std::string view = t.variant.substr(0, slash), method = t.variant.substr(slash + 1);
   TrialRecord r;
@@ -110,10 +149,15 @@ TrialRecord accuracy_trial(ExperimentContext& ctx, const AccuracySettings& s, co
     set_surface_metrics(r, eval::compare_to_mesh(o.cloud.points, o.truth, eval_rng, eo));
     return r;
   }
+  const ExtrusionVariant* variant = nullptr;
+  for (const auto& v : s.variants)
+    if (v.name == method) variant = &v;
+  if (!variant) throw std::logic_error("accuracy: unknown method " + method);
+  // Every variant draws the same numbers: an ablation compares settings, not luck.
   RandomStream rng = ctx.stream(t, "extrusion");
   Stopwatch analysis;
   const completion::ExtrusionChoice choice =
-      completion::choose_extrusion(o.cloud, s.rotational, s.linear, s.choice, rng);
+      completion::choose_extrusion(o.cloud, variant->rotational, s.linear, s.choice, rng);
   r.set("analysis_ms", analysis.elapsed_ms());
   r.set("kind", choice.kind);
   r.set("rotational_score", choice.rotational_score);
@@ -137,12 +181,12 @@ TrialRecord accuracy_trial(ExperimentContext& ctx, const AccuracySettings& s, co
     if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
   }
   set_surface_metrics(r, eval::compare_to_mesh(choice.completed.points, o.truth, eval_rng, eo));
-  if (s.mesh != "none") {
+  if (variant->mesh != "none") {
     // A mesh that cannot be built (e.g. a self-intersecting profile for the lathe) leaves the
     // cloud's metrics standing: the row says why in `mesh_error`.
     try {
       Stopwatch mesh_clock;
-      const Mesh m = s.mesh == "poisson" ? completion::poisson_mesh(choice.completed, s.poisson, rng.next_u64())
+      const Mesh m = variant->mesh == "poisson" ? completion::poisson_mesh(thinned(choice.completed, s.poisson_max_points), s.poisson, rng.next_u64())
                      : rotational ? completion::lathe_mesh(choice.rotational.axis, choice.rotational.profile, s.lathe_segments)
                                   : completion::extrusion_mesh(choice.linear.world_T_profile, choice.linear.polygon,
                                                                choice.linear.w_min, choice.linear.w_max);
@@ -192,7 +236,7 @@ std::string markdown(const ExperimentContext& ctx, const AccuracySettings& s) {
       "(distance of points to mesh) of 2mm\" (our accuracy: completed points → true mesh) and \"on average 200ms\" "
       "of analysis. Axis errors are medians; surface metrics means over the trials with status ok; seed {}, "
       "{} mesh.\n\n",
-      ctx.name(), ctx.seed(), s.mesh);
+      ctx.name(), ctx.seed(), s.variants.size() == 1 ? s.variants[0].mesh : "per-variant");
   md += results::markdown_table({"object", "view", "method", "ok", "axis (deg)", "axis (mm)", "accuracy (mm)",
                                  "completeness (mm)", "Chamfer-L1 (mm)", "F@5mm", "analysis (ms)", "mesh (ms)",
                                  "paper"},
@@ -217,6 +261,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
                     "extrusion), poisson (CGAL) or none",
                     {"lathe", "poisson", "none"});
   s.lathe_segments = int(a.integer("lathe_segments", 72, "facets around the axis of the lathe mesh", 8, 4096));
+  s.poisson_max_points = std::size_t(a.integer("poisson_max_points", 20000,
+      "Poisson meshes a completed cloud thinned to at most this many points (0: all)", 0, 100000000));
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
   const io::ConfigSection e = config.section("extrusion", "rotational extrusion analysis (paper §III-B)");
   completion::RotationalOptions& ro = s.rotational;
@@ -225,6 +271,30 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   ro.energy = e.string("energy", ro.energy, "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"});
   ro.hill_climbing.max_evaluations = int(e.integer("max_evaluations", ro.hill_climbing.max_evaluations,
       "energy evaluations of the hill climbing (0: the RANSAC axis alone)", 0, 10000000));
+  // Ablation: named variants of the extrusion settings, each reported as its own method.
+  const ExtrusionVariant base{"extrusion", ro, s.mesh};
+  for (const auto& item : a.list("ablation", "named variants of the extrusion pipeline: {name, energy, grid_cells, "
+                                 "max_evaluations, mesh}; each replaces the method `extrusion`")) {
+    if (item.scalar()) item.fail("", "expected a mapping {name, energy, grid_cells, max_evaluations, mesh}");
+    ExtrusionVariant v = base;
+    v.name = item.required_string("name", "the variant's name in the tables");
+    if (v.name == "visible-only") item.fail("name", "'visible-only' is the name of the reference method");
+    for (const auto& other : s.variants)
+      if (other.name == v.name) item.fail("name", "'" + v.name + "' appears twice");
+    v.rotational.energy = item.string("energy", base.rotational.energy, "grid or kde", {"grid", "kde"});
+    v.rotational.grid_cells = int(item.integer("grid_cells", base.rotational.grid_cells, "cells a side of the density grid", 2, 1000));
+    v.rotational.hill_climbing.max_evaluations = int(item.integer("max_evaluations", base.rotational.hill_climbing.max_evaluations,
+        "hill-climbing evaluations (0: the RANSAC axis alone)", 0, 10000000));
+    v.mesh = item.string("mesh", base.mesh, "lathe, poisson or none", {"lathe", "poisson", "none"});
+    s.variants.push_back(v);
+  }
+  if (s.variants.empty()) s.variants.push_back(base);
+  std::vector<std::string> methods;
+  for (const auto& m : s.methods) {
+    if (m != "extrusion") { methods.push_back(m); continue; }
+    for (const auto& v : s.variants) methods.push_back(v.name);
+  }
+  s.methods = methods;
   s.choice.min_explained = e.number("min_explained", s.choice.min_explained,
       "a kind of extrusion must explain this share of the normals", 0.0, 1.0);
   s.choice.rotational_margin = e.number("rotational_margin", s.choice.rotational_margin,

@@ -301,8 +301,14 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   Eigen::VectorXd lo(4), hi(4);
   lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
   hi = -lo;
-  const HillClimbingResult hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4),
-                                                      opt.hill_climbing, rng);
+  // max_evaluations = 0 keeps the RANSAC axis (the ablation's "without hill climbing").
+  HillClimbingResult hc;
+  if (opt.hill_climbing.max_evaluations > 0) {
+    hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4), opt.hill_climbing, rng);
+  } else {
+    hc.x = Eigen::VectorXd::Zero(4);
+    hc.f = energy_at(init);
+  }
   fit.initial_energy = energy_at(init);
   Line axis = axis_of(hc.x, c0, d0, e1, e2);
   fit.energy = hc.f;
