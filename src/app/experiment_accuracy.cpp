@@ -45,6 +45,7 @@ struct AccuracySettings {
   int lathe_segments = 72;
   completion::PoissonOptions poisson;
   std::size_t poisson_max_points = 20000;
+  bool density_figures = true;
   std::size_t eval_samples = 20000;
 };
 
@@ -155,9 +156,12 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   if (!variant) throw std::logic_error("accuracy: unknown method " + method);
   // Every variant draws the same numbers: an ablation compares settings, not luck.
   RandomStream rng = ctx.stream(t, "extrusion");
+  // The paper's Fig. 4 for the first trial of each object and view: record the axis per evaluation.
+  const bool figure = s.density_figures && t.trial == 0 && variant == &s.variants.front();
+  completion::RotationalOptions rotational_options = variant->rotational;
+  rotational_options.record_trace = figure;
   Stopwatch analysis;
-  const completion::ExtrusionChoice choice =
-      completion::choose_extrusion(o.cloud, variant->rotational, s.linear, s.choice, rng);
+  const completion::ExtrusionChoice choice = completion::choose_extrusion(o.cloud, rotational_options, s.linear, s.choice, rng);
   r.set("analysis_ms", analysis.elapsed_ms());
   r.set("kind", choice.kind);
   r.set("rotational_score", choice.rotational_score);
@@ -168,6 +172,17 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
                (choice.rotational.found ? fmt::format("{:.2f} of the normals", choice.rotational_score) : choice.rotational.reason) +
                "; linear: " + (choice.linear.found ? fmt::format("{:.2f}", choice.linear_score) : choice.linear.reason) + ")";
     return r;
+  }
+  if (figure && choice.rotational.found && !choice.rotational.trace.empty()) {
+    const auto& trace = choice.rotational.trace;
+    const completion::EnergyGrid grid =
+        completion::make_energy_grid(o.cloud.points, choice.rotational.initial_axis, rotational_options.grid_cells);
+    for (std::size_t it : {std::size_t(1), std::size_t(10), std::size_t(50)}) {
+      const Line& axis_at = trace[std::min(it, trace.size()) - 1];
+      io::write_density_png(completion::rotational_density(o.cloud.points, axis_at, grid),
+                            ctx.out_dir() / "figures" /
+                                fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.name, view, t.location, it));
+    }
   }
   const bool rotational = choice.kind == "rotational";
   const Line axis = rotational ? choice.rotational.axis
@@ -261,6 +276,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
                     "extrusion), poisson (CGAL) or none",
                     {"lathe", "poisson", "none"});
   s.lathe_segments = int(a.integer("lathe_segments", 72, "facets around the axis of the lathe mesh", 8, 4096));
+  s.density_figures = a.boolean("density_figures", true, "write the (r, h) density grid at evaluations 1, 10 and 50 "
+                                "of the first trial of each object and view (the paper's Fig. 4)");
   s.poisson_max_points = std::size_t(a.integer("poisson_max_points", 20000,
       "Poisson meshes a completed cloud thinned to at most this many points (0: all)", 0, 100000000));
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));

@@ -50,4 +50,16 @@ void write_depth_colormap_png(const Image<float>& depth, const fs::path& path, d
   write_png(colour, path);
 }
 
+void write_density_png(const Image<float>& density, const fs::path& path, int cell_px) {
+  float peak = 0;
+  for (float v : density.pixels) peak = std::max(peak, v);
+  cv::Mat img(density.height * cell_px, density.width * cell_px, CV_8UC1);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const float d = density.at(u / cell_px, v / cell_px);
+      img.at<uchar>(v, u) = uchar(std::lround(255.0 * (1.0 - (peak > 0 ? d / peak : 0.0))));
+    }
+  write_png(img, path);
+}
+
 }  // namespace symgrasp::io

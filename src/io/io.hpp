@@ -83,6 +83,9 @@ Cloud read_cloud(const fs::path& path);
 void write_cloud_ply(const Cloud& cloud, const fs::path& path);
 /// Binary little-endian PLY mesh: float x y z vertices, uchar-counted int triangle lists.
 void write_mesh_ply(const Mesh& mesh, const fs::path& path);
+/// A density grid as a greyscale PNG, dark = dense (as the paper's Fig. 4), each cell
+/// `cell_px` pixels wide, normalized to the grid's maximum.
+void write_density_png(const Image<float>& density, const fs::path& path, int cell_px = 12);
 /// 16-bit single-channel PNG of depth in millimetres (0 = no return; saturates at 65.535 m).
 void write_depth_png(const Image<float>& depth_m, const fs::path& path);
 /// Colour-mapped depth PNG (turbo, near = red ... far = blue over [near, far] metres; no return

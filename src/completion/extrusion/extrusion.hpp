@@ -163,6 +163,9 @@ struct RotationalOptions {
   double revolve_cell = 0.001;
   /// Copies of the profile around the axis in the completed cloud. Default 72 (every 5°).
   int revolve_segments = 72;
+  /// Record the best axis after every energy evaluation in RotationalFit::trace (the paper's
+  /// Fig. 4 shows the density grid at iterations 1, 10 and 50).
+  bool record_trace = false;
 };
 
 /// Result of `fit_rotational`. (r, h) coordinates: r = distance to `axis`, h = position along
@@ -185,6 +188,8 @@ struct RotationalFit {
   Cloud completed;              ///< revolved oriented cloud, input (world) frame
   double hypotheses_ms = 0, axis_ms = 0, refine_ms = 0, revolve_ms = 0;
   double total_ms() const { return hypotheses_ms + axis_ms + refine_ms + revolve_ms; }
+  /// With RotationalOptions::record_trace: trace[k] is the best axis after k + 1 evaluations.
+  std::vector<Line> trace;
 };
 
 /// \brief Rotational extrusion of a partial cloud (paper §III-B; shared/DESIGN.md §8 steps 1–4).
@@ -239,6 +244,9 @@ double rotational_energy(const std::vector<Vec3>& points, const Line& axis, cons
 /// mean Parzen density of the (r, h) points at themselves, with a Gaussian kernel of `bandwidth`
 /// (m): −(1/n²) Σ_i Σ_j exp(−|q_i − q_j|² / (2 bandwidth²)). O(n²).
 double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, double bandwidth);
+/// \brief Point counts of the (r, h) grid of eq. 3 for `axis` (bilinear binning, one phase):
+/// width = r cells (r grows to the right), height = h cells (h grows upward, row 0 at the top).
+Image<float> rotational_density(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid);
 
 // =============================================================================================
 // Linear extrusion (linear.cpp) — declarations follow below this line.

@@ -173,6 +173,25 @@ double rotational_energy(const std::vector<Vec3>& points, const Line& axis, cons
   return -sum / (M * N);
 }
 
+Image<float> rotational_density(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid) {
+  std::vector<Vec2> rh;
+  to_rh(points, axis, rh);
+  Image<float> img(grid.r_cells, grid.h_cells, 0.0f);
+  for (const Vec2& q : rh) {
+    const double fr = q.x() / grid.r_cell - 0.5, fh = (q.y() - grid.h_min) / grid.h_cell - 0.5;
+    const int r0 = int(std::floor(fr)), h0 = int(std::floor(fh));
+    const double tr = fr - r0, th = fh - h0;
+    for (int dr = 0; dr <= 1; ++dr)
+      for (int dh = 0; dh <= 1; ++dh) {
+        const int r = r0 + dr, h = h0 + dh;
+        if (r < 0 || h < 0 || r >= grid.r_cells || h >= grid.h_cells) continue;
+        const double w = (dr ? tr : 1 - tr) * (dh ? th : 1 - th);
+        img.at(r, grid.h_cells - 1 - h) += float(w);  // row 0 at the top: h grows upward
+      }
+  }
+  return img;
+}
+
 double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, double bandwidth) {
   if (points.empty()) return 0.0;
   std::vector<Vec2> rh;
@@ -296,7 +315,17 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   auto energy_at = [&](const Line& l) {
     return kde ? rotational_kde_energy(epts, l, opt.kde_bandwidth) : rotational_energy(epts, l, grid);
   };
-  auto objective = [&](const Eigen::VectorXd& x) { return energy_at(axis_of(x, c0, d0, e1, e2)); };
+  double best_seen = std::numeric_limits<double>::infinity();
+  Line best_axis = init;
+  auto objective = [&](const Eigen::VectorXd& x) {
+    const Line l = axis_of(x, c0, d0, e1, e2);
+    const double e = energy_at(l);
+    if (opt.record_trace) {
+      if (e < best_seen) best_seen = e, best_axis = l;
+      fit.trace.push_back(best_axis);
+    }
+    return e;
+  };
   const double tilt = opt.max_tilt_deg * kDeg;
   Eigen::VectorXd lo(4), hi(4);
   lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
