@@ -332,3 +332,35 @@ TEST(FitRotational, ReportsWhyNothingWasFound) {
   bad.energy = "nope";
   EXPECT_THROW(fit_rotational(plane, bad, rng), std::invalid_argument);
 }
+
+// The Fig. 4 figure's inputs: the trace holds the best axis after every evaluation, and the
+// density grid conserves mass (bilinear weights of each point sum to 1 inside the grid), with all
+// of it in one column at the true axis of a cylinder wall (every point at the same radius).
+TEST(RotationalDensity, TraceFollowsEvaluationsAndGridConservesPoints) {
+  const Mesh can = make_revolved_profile({{0, 0}, {0.033, 0}, {0.033, 0.12}, {0, 0.12}}, 96);
+  RandomStream rng(StreamKey{3, "test", "can", "-", 0, "samples"});
+  const Cloud all = eval::sample_surface(can, 6000, rng);
+  Cloud wall;  // the side wall seen from +x
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.normals[i].x() > 0.3 && std::abs(all.normals[i].z()) < 1e-6) {
+      wall.points.push_back(all.points[i]);
+      wall.normals.push_back(all.normals[i]);
+    }
+  RotationalOptions o;
+  o.record_trace = true;
+  RandomStream fit_rng(StreamKey{3, "test", "can", "-", 0, "fit"});
+  const RotationalFit fit = fit_rotational(wall, o, fit_rng);
+  ASSERT_TRUE(fit.found) << fit.reason;
+  EXPECT_EQ(int(fit.trace.size()), fit.evaluations);
+  const Line truth{Vec3::Zero(), Vec3::UnitZ()};
+  const EnergyGrid grid = make_energy_grid(wall.points, truth, 30);
+  const Image<float> d = rotational_density(wall.points, truth, grid);
+  double total = 0;
+  std::vector<double> column(std::size_t(d.width), 0.0);
+  for (int v = 0; v < d.height; ++v)
+    for (int u = 0; u < d.width; ++u) total += d.at(u, v), column[std::size_t(u)] += d.at(u, v);
+  EXPECT_NEAR(total, double(wall.size()), 1e-3 * double(wall.size()));  // a few points at the h edges
+  // Radius 33 mm falls between two columns at most: they hold all the mass.
+  std::sort(column.begin(), column.end(), std::greater<>());
+  EXPECT_NEAR(column[0] + column[1], total, 1e-6 * total);
+}
