@@ -207,12 +207,8 @@ CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& 
 
   // 4. Noise along each point's ray from the viewpoint, at its depth and incidence angle.
   const Vec3& eye = view.viewpoint;
-  const double fb = camera.disparity_focal * camera.baseline;
-  const double sigma_disparity =
-      std::sqrt(std::max(0.0, std::pow(noise.khoshelham_k * fb, 2) - noise.subpixel * noise.subpixel / 12));
-  // Nguyen et al.'s σ(θ) diverge at 90°; a Kinect returns nothing past the grazing limit, so the
-  // angle fed to the model is capped there (points on faces edge-on to the view stay finite).
-  const double theta_cap = std::clamp(holes.grazing_max_deg, 0.0, 89.0) * M_PI / 180.0;
+  const double sigma_disparity = disparity_noise_px(noise, camera);
+  const double theta_cap = nguyen_theta_cap(holes);  // faces edge-on to the view stay finite
   std::vector<Vec3> points;
   std::vector<double> depths;
   points.reserve(patch.size());
@@ -232,10 +228,8 @@ CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& 
     Vec3 lateral = Vec3::Zero();
     if (noise.model == "disparity") {
       RandomStream s = root.substream(k);
-      const double disparity = fb / z + sigma_disparity * s.gaussian();
-      const double q = std::round(disparity / noise.subpixel) * noise.subpixel;
-      if (!(q > 0)) continue;  // no return
-      z_noisy = fb / q;
+      z_noisy = disparity_depth(noise, camera, z, sigma_disparity, s.gaussian());
+      if (!(z_noisy > 0)) continue;  // no return
     } else if (noise.model == "nguyen") {
       RandomStream s = root.substream(k);
       const double theta = std::min(std::acos(std::min(1.0, std::abs(samples.normals[k].dot(u)))), theta_cap);

@@ -36,6 +36,20 @@ double expected_axial_sigma(const NoiseModel& m, const KinectCamera&, double z, 
   throw InputError("noise model '" + m.model + "' is not one of disparity, nguyen, none");
 }
 
+double disparity_noise_px(const NoiseModel& m, const KinectCamera& cam) {
+  const double fb = cam.disparity_focal * cam.baseline;
+  return std::sqrt(std::max(0.0, std::pow(m.khoshelham_k * fb, 2) - m.subpixel * m.subpixel / 12));
+}
+
+double disparity_depth(const NoiseModel& m, const KinectCamera& cam, double z, double sigma_px, double g) {
+  const double fb = cam.disparity_focal * cam.baseline;
+  const double d = fb / z + sigma_px * g;
+  const double q = std::round(d / m.subpixel) * m.subpixel;
+  return q > 0 ? fb / q : 0.0;
+}
+
+double nguyen_theta_cap(const SensorOptions& o) { return std::clamp(o.grazing_max_deg, 0.0, 89.0) * M_PI / 180.0; }
+
 double expected_lateral_sigma_px(const NoiseModel& m, double theta) {
   if (m.model != "nguyen") return 0.0;
   return m.nguyen_lateral_a + m.nguyen_lateral_b * theta / (kHalfPi - theta);
@@ -108,11 +122,9 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
 
   // Axial (and for "nguyen" lateral) noise, one stream per row: identical whatever the threads.
   frame.depth = Image<float>(W, H, 0.0f);
-  const double fb = camera.disparity_focal * camera.baseline;
-  // Gaussian part of the disparity noise, px: σ_g = √(σ_z² − Δz²/12) expressed in disparity.
-  const double sigma_disparity = std::sqrt(std::max(0.0, std::pow(m.khoshelham_k * fb, 2) - m.subpixel * m.subpixel / 12));
+  const double sigma_disparity = disparity_noise_px(m, camera);
   const bool disparity = m.model == "disparity", nguyen = m.model == "nguyen";
-  const double theta_cap = std::clamp(o.grazing_max_deg, 0.0, 89.0) * M_PI / 180.0;
+  const double theta_cap = nguyen_theta_cap(o);
   tbb::parallel_for(0, H, [&](int v) {
     RandomStream row = rng.substream(std::uint64_t(v));
     for (int u = 0; u < W; ++u) {
@@ -120,11 +132,8 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
       if (cause[i] != Cause::kValid) continue;
       double z = clean.depth.at(u, v);
       if (disparity) {
-        const double d = fb / z + sigma_disparity * row.gaussian();
-        const double q = std::round(d / m.subpixel) * m.subpixel;
-        z = q > 0 ? fb / q : 0.0;
+        z = disparity_depth(m, camera, z, sigma_disparity, row.gaussian());
       } else if (nguyen) {
-        // Nguyen's terms diverge at 90°; past grazing_max_deg the sensor returns nothing anyway.
         const double sl = expected_lateral_sigma_px(m, std::min(double(theta[i]), theta_cap));
         const int su = int(std::lround(u + sl * row.gaussian())), sv = int(std::lround(v + sl * row.gaussian()));
         double th = theta[i];

@@ -112,6 +112,12 @@ double disparity_depth_step(const NoiseModel& m, const KinectCamera& cam, double
 /// The total axial std the model predicts at depth z and incidence θ (metres): k z² for
 /// "disparity" (quantization included), σ_z(z, θ) for "nguyen", 0 for "none".
 double expected_axial_sigma(const NoiseModel& m, const KinectCamera& cam, double z, double theta);
+/// Gaussian part of the "disparity" noise, px: σ_g = √((k·f·b)² − subpixel²/12), so that with the
+/// rounding to `subpixel` the total depth std is k·z² (the fit was made on quantized data).
+double disparity_noise_px(const NoiseModel& m, const KinectCamera& cam);
+/// Depth returned under the "disparity" model for true depth z (metres): disparity f·b/z plus
+/// `sigma_px`·g (g a standard normal draw), rounded to `subpixel`, back to depth; 0 = no return.
+double disparity_depth(const NoiseModel& m, const KinectCamera& cam, double z, double sigma_px, double g);
 /// Lateral std in pixels ("nguyen" only; 0 otherwise).
 double expected_lateral_sigma_px(const NoiseModel& m, double theta);
 
@@ -126,6 +132,10 @@ struct SensorOptions {
   int hole_count = 20;           ///< blobs per frame
   double hole_radius_min = 1.5, hole_radius_max = 5.0;  ///< px, uniform
 };
+
+/// The incidence angle fed to Nguyen's model is capped at grazing_max_deg (at most 89°): its
+/// terms diverge at 90°, and past the grazing limit the sensor returns nothing anyway.
+double nguyen_theta_cap(const SensorOptions& o);
 
 /// One simulated frame with its ground truth and what each effect removed.
 struct SensorFrame {
