@@ -18,3 +18,8 @@ set_target_properties(bench_superquadric PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${
 add_executable(bench_extrusion bench_extrusion.cpp)
 target_link_libraries(bench_extrusion PRIVATE benchmark::benchmark symgrasp::extrusion symgrasp::sim symgrasp::perception)
 set_target_properties(bench_extrusion PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# LWA3 kinematics: one closed-form IK solve, the Jacobian and manipulability, feasible arm-angle intervals.
+add_executable(bench_arm bench_arm.cpp)
+target_link_libraries(bench_arm PRIVATE benchmark::benchmark symgrasp::arm)
+set_target_properties(bench_arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
