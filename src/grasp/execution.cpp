@@ -1,0 +1,71 @@
+// Simulated execution of a planned grasp on the ground-truth object, replacing the paper's
+// physical trials (DESIGN §9): calibration error, approach, closing, friction and lifting.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "grasp/grasp.hpp"
+#include "grasp/grasp_internal.hpp"
+
+namespace symgrasp::grasp {
+
+Pose sample_calibration_error(RandomStream& rng, const ExecutionOptions& options, const Vec3& about) {
+  const Vec3 axis = rng.unit_vector();
+  const double angle = rng.gaussian(0.0, options.sigma_rotation);
+  const Vec3 t(rng.gaussian(0.0, options.sigma_translation), rng.gaussian(0.0, options.sigma_translation),
+               rng.gaussian(0.0, options.sigma_translation));
+  Pose rotate = Pose::Identity();
+  rotate.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  Pose about_T = Pose::Identity();
+  about_T.translation() = about;
+  Pose translate = Pose::Identity();
+  translate.translation() = t;
+  return translate * about_T * rotate * about_T.inverse();
+}
+
+Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const Vec3& com, const Obstacles& obstacles,
+                        const GripperGeometry& gripper, const ExecutionOptions& options, const Pose& error) {
+  Execution e;
+  const Pose T = error * planned.world_T_tcp();
+  const Vec3 centre = T.translation();
+  const Vec3 closing = T.linear().col(1);
+  const double opening = planned.opening > 0.0 ? planned.opening : gripper.max_aperture;
+
+  // 1. Open and approach: any contact before the jaws close is premature.
+  switch (swept_gripper_collision(gripper, T, opening, options.approach_sweep, &truth, obstacles)) {
+    case Verdict::collision_object: e.failure = "contact while approaching the object"; return e;
+    case Verdict::collision_table: e.failure = "contact while approaching the table"; return e;
+    case Verdict::collision_clutter: e.failure = "contact while approaching clutter"; return e;
+    default: break;
+  }
+  // 2. Close: each jaw stops at the first material it meets on the closing line.
+  const auto hits = truth.crossings(centre, closing, -0.5 * opening, 0.5 * opening);
+  const LineCrossing* minus = nullptr;
+  const LineCrossing* plus = nullptr;
+  for (const LineCrossing& h : hits) {
+    if (h.t < 0.0 && !minus) minus = &h;
+    if (h.t > 0.0) plus = &h;
+  }
+  if (!minus || !plus) {
+    e.failure = "a finger missed the object";
+    return e;
+  }
+  e.width = plus->t - minus->t;
+  // 3. Friction: both contact normals within the cone about the closing line.
+  if (!within_cone(minus->normal, -closing, options.friction) || !within_cone(plus->normal, closing, options.friction)) {
+    e.failure = "contacts outside the friction cone";
+    return e;
+  }
+  // 4. Lift: gravity's moment about the contact axis must not turn the object out of the jaws.
+  const Vec3 p = centre + 0.5 * (minus->t + plus->t) * closing;
+  const Vec3 gravity = -Vec3::UnitZ();
+  e.moment_arm = std::abs((com - p).dot(gravity.cross(closing)));
+  if (e.moment_arm > options.max_moment_arm) {
+    e.failure = fmt::format("the object would pivot out (moment arm {:.1f} mm)", 1e3 * e.moment_arm);
+    return e;
+  }
+  e.success = true;
+  return e;
+}
+
+}  // namespace symgrasp::grasp

@@ -1,0 +1,103 @@
+// The geometric checks of one grasp candidate: material at the centre, contacts, width, friction
+// cones, a clear stroke, and the gripper swept along its approach against object, table, clutter.
+#include <cmath>
+
+#include "grasp/grasp.hpp"
+#include "grasp/grasp_internal.hpp"
+
+namespace symgrasp::grasp {
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::ok: return "ok";
+    case Verdict::no_contact: return "no_contact";
+    case Verdict::centre_outside: return "centre_outside";
+    case Verdict::too_wide: return "too_wide";
+    case Verdict::friction: return "friction";
+    case Verdict::blocked_stroke: return "blocked_stroke";
+    case Verdict::collision_object: return "collision_object";
+    case Verdict::collision_table: return "collision_table";
+    case Verdict::collision_clutter: return "collision_clutter";
+    case Verdict::no_ik: return "no_ik";
+  }
+  return "?";
+}
+
+bool box_below_table(const OrientedBox& box, const Obstacles& obstacles) {
+  if (!obstacles.table) return false;
+  // Lowest corner of the box: centre minus the support of the half extents along −z.
+  const Eigen::Matrix3d& R = box.world_T_box.linear();
+  const double lowest = box.world_T_box.translation().z() - (R.row(2).cwiseAbs() * box.half_extents)(0);
+  return lowest < obstacles.table_z + obstacles.table_clearance;
+}
+
+Verdict swept_gripper_collision(const GripperGeometry& gripper, const Pose& world_T_tcp, double opening, double sweep,
+                                const CollisionMesh* object, const Obstacles& obstacles) {
+  const auto boxes = gripper_boxes(gripper, world_T_tcp, opening, sweep);
+  for (const auto& b : boxes)
+    if (box_below_table(b, obstacles)) return Verdict::collision_table;
+  if (object)
+    for (const auto& b : boxes)
+      if (object->intersects(b)) return Verdict::collision_object;
+  for (const CollisionMesh* c : obstacles.clutter)
+    for (const auto& b : boxes)
+      if (c->intersects(b)) return Verdict::collision_clutter;
+  return Verdict::ok;
+}
+
+bool within_cone(const Vec3& normal, const Vec3& axis, double friction) {
+  // The contact force along ∓axis stays inside the cone of half-angle atan(μ) about the normal.
+  return normal.dot(axis) >= std::cos(std::atan(friction));
+}
+
+Verdict check_grasp(Grasp& g, const CollisionMesh& object, const Obstacles& obstacles, const GripperGeometry& gripper,
+                    const CheckOptions& options) {
+  g.approach.normalize();
+  g.closing = (g.closing - g.closing.dot(g.approach) * g.approach).normalized();
+  const Vec3& b = g.closing;
+  const Box3 bounds = object.bounds();
+  const double reach = (bounds.extents().norm() + (g.centre - bounds.center()).norm()) + 0.01;
+  const std::vector<LineCrossing> hits = object.crossings(g.centre, b, -reach, reach);
+  // The line starts outside the object: crossings before the centre alternate entry / exit.
+  std::size_t before = 0;
+  while (before < hits.size() && hits[before].t < 0.0) ++before;
+  if (before == 0 || before == hits.size()) return Verdict::no_contact;
+  if (before % 2 == 0) return Verdict::centre_outside;
+  const LineCrossing& entry = hits[before - 1];
+  const LineCrossing& exit = hits[before];
+  if (entry.normal.dot(b) >= 0.0 || exit.normal.dot(b) <= 0.0) return Verdict::centre_outside;  // inconsistent mesh
+  const double width = exit.t - entry.t;
+  if (width > gripper.max_aperture) return Verdict::too_wide;
+  const double mid = 0.5 * (entry.t + exit.t);
+  g.centre += mid * b;
+  g.width = width;
+  g.contacts = {g.centre - 0.5 * width * b, g.centre + 0.5 * width * b};
+  g.normals = {entry.normal, exit.normal};
+  if (!within_cone(entry.normal, -b, options.friction) || !within_cone(exit.normal, b, options.friction))
+    return Verdict::friction;
+  g.opening = std::min(width + gripper.opening_margin, gripper.max_aperture);
+  // Other material between a contact and its open jaw would be met first on closing.
+  for (const LineCrossing& h : hits) {
+    const double t = h.t - mid;
+    const double a = std::abs(t);
+    if (a > 0.5 * width + 1e-9 && a < 0.5 * g.opening) return Verdict::blocked_stroke;
+  }
+  return swept_gripper_collision(gripper, g.world_T_tcp(), g.opening, options.approach_sweep, &object, obstacles);
+}
+
+Vec3 centre_of_mass(const Mesh& mesh) {
+  double volume = 0.0;
+  Vec3 moment = Vec3::Zero();
+  for (const auto& f : mesh.faces) {
+    const Vec3& a = mesh.vertices[f[0]];
+    const Vec3& b = mesh.vertices[f[1]];
+    const Vec3& c = mesh.vertices[f[2]];
+    const double v = a.dot(b.cross(c)) / 6.0;  // signed tetrahedron with the origin
+    volume += v;
+    moment += v * (a + b + c) / 4.0;
+  }
+  if (std::abs(volume) < 1e-15) throw std::invalid_argument("centre_of_mass: the mesh encloses no volume");
+  return moment / volume;
+}
+
+}  // namespace symgrasp::grasp

@@ -1,0 +1,86 @@
+// The paper's eq. 4: hill climbing on Yoshikawa's manipulability over the grasp family's (φ, α)
+// and the arm angle ψ, all 26 neighbours checked at every move.
+#include <cmath>
+#include <map>
+
+#include "grasp/grasp.hpp"
+
+namespace symgrasp::grasp {
+
+namespace {
+double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+}  // namespace
+
+SearchResult optimize_manipulability(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,
+                                     const Grasp& start, const ArmReach::Solution& start_solution,
+                                     const SearchOptions& options) {
+  if (!planner.arm()) throw std::invalid_argument("optimize_manipulability: the planner has no arm");
+  const ArmReach& arm = *planner.arm();
+  const bool move_phi = family.kind == GraspFamily::Kind::rotational;
+  const bool move_alpha = family.kind != GraspFamily::Kind::none;
+  // Members are checked geometrically, then solved at the neighbour's own ψ (not the planner's
+  // any-ψ lattice test).
+
+  SearchResult r;
+  r.grasp = start;
+  r.solution = start_solution;
+  r.manipulability_initial = r.manipulability_final = start_solution.manipulability;
+  for (; r.moves < options.max_moves;) {
+    // Grasps at the 9 (φ, α) neighbours, each checked once.
+    std::map<std::pair<int, int>, std::optional<Grasp>> grasps;
+    for (int dp = -1; dp <= 1; ++dp)
+      for (int da = -1; da <= 1; ++da) {
+        if ((dp && !move_phi) || (da && !move_alpha)) continue;
+        if (!dp && !da) {
+          grasps[{0, 0}] = r.grasp;
+          continue;
+        }
+        Grasp g;
+        const Verdict v = planner.member(seed, family, r.grasp.phi + dp * options.delta_phi,
+                                         r.grasp.alpha + da * options.delta_alpha, g, false);
+        grasps[{dp, da}] = v == Verdict::ok ? std::optional<Grasp>(g) : std::nullopt;
+      }
+    double best = r.manipulability_final;
+    std::optional<std::pair<Grasp, ArmReach::Solution>> move;
+    for (const auto& [key, g] : grasps) {
+      if (!g) continue;
+      for (int ds = -1; ds <= 1; ++ds) {
+        if (!key.first && !key.second && !ds) continue;
+        ++r.evaluations;
+        const auto s = arm.solve(*g, r.solution.variant, r.solution.branch,
+                                 wrap_angle(r.solution.psi + ds * options.delta_psi));
+        if (s && s->manipulability > best + 1e-12) {
+          best = s->manipulability;
+          move = std::make_pair(*g, *s);
+        }
+      }
+    }
+    if (!move) break;
+    r.grasp = move->first;
+    r.solution = move->second;
+    r.manipulability_final = best;
+    ++r.moves;
+  }
+  return r;
+}
+
+std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& arm, const SearchOptions& options,
+                                        RandomStream& rng) {
+  if (plan.grasps.empty()) return std::nullopt;
+  const Grasp& g = plan.grasps[rng.uniform_int(plan.grasps.size())];
+  const auto feasible = arm.feasible(g);
+  if (feasible.empty()) return std::nullopt;
+  const std::size_t first = rng.uniform_int(feasible.size());
+  for (std::size_t k = 0; k < feasible.size(); ++k) {
+    const auto& f = feasible[(first + k) % feasible.size()];
+    // ψ on the search's lattice inside the interval (its middle when the interval is narrower).
+    const long lo = long(std::ceil(f.interval.lo / options.delta_psi - 1e-9));
+    const long hi = long(std::floor(f.interval.hi / options.delta_psi + 1e-9));
+    const double psi = hi >= lo ? double(lo + long(rng.uniform_int(std::uint64_t(hi - lo + 1)))) * options.delta_psi
+                                : 0.5 * (f.interval.lo + f.interval.hi);
+    if (const auto s = arm.solve(g, f.variant, f.branch, psi)) return SearchStart{g, *s};
+  }
+  return std::nullopt;
+}
+
+}  // namespace symgrasp::grasp

@@ -1,0 +1,252 @@
+// Grasp candidates on a completed mesh, their extrusion families, and superquadric candidates.
+#include <algorithm>
+#include <cmath>
+
+#include "grasp/grasp.hpp"
+
+namespace symgrasp::grasp {
+
+namespace {
+
+struct Site {
+  Vec3 point, normal;  // outward unit normal
+};
+
+// Area-weighted surface samples with their faces' normals.
+std::vector<Site> sample_sites(const Mesh& mesh, int n, RandomStream& rng) {
+  std::vector<double> cumulative;
+  std::vector<std::size_t> face_of;
+  double total = 0.0;
+  for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto& f = mesh.faces[i];
+    const double a = 0.5 * (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]).norm();
+    if (a <= 0.0) continue;
+    total += a;
+    cumulative.push_back(total);
+    face_of.push_back(i);
+  }
+  std::vector<Site> sites;
+  if (cumulative.empty()) return sites;
+  sites.reserve(std::size_t(n));
+  for (int k = 0; k < n; ++k) {
+    const double r = rng.uniform() * total;
+    const std::size_t j = std::size_t(std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
+    const auto& f = mesh.faces[face_of[std::min(j, face_of.size() - 1)]];
+    const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    double u = rng.uniform(), v = rng.uniform();
+    if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+    sites.push_back({a + u * (b - a) + v * (c - a), (b - a).cross(c - a).normalized()});
+  }
+  return sites;
+}
+
+// A unit vector perpendicular to `n`, as close as possible to `hint`.
+Vec3 perpendicular(const Vec3& n, const Vec3& hint) {
+  Vec3 p = hint - hint.dot(n) * n;
+  if (p.norm() < 1e-6) {
+    const Vec3 alt = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    p = alt - alt.dot(n) * n;
+  }
+  return p.normalized();
+}
+
+// The family axis' frame: e1, e2 perpendicular to the axis (φ = 0 along e1).
+struct AxisFrame {
+  Vec3 o, u, e1, e2;
+  explicit AxisFrame(const Line& axis) : o(axis.point), u(axis.direction.normalized()) {
+    e1 = perpendicular(u, Vec3::UnitX());
+    e2 = u.cross(e1);
+  }
+  double phi_of(const Vec3& v) const { return std::atan2(v.dot(e2), v.dot(e1)); }
+  double radius_of(const Vec3& p) const { return (p - o - (p - o).dot(u) * u).norm(); }
+};
+
+Grasp transform_grasp(const Grasp& g, const AxisFrame& f, double phi, double alpha) {
+  const Eigen::AngleAxisd R(phi, f.u);
+  Grasp out = g;
+  out.centre = f.o + R * (g.centre - f.o) + alpha * f.u;
+  out.approach = R * g.approach;
+  out.closing = R * g.closing;
+  return out;
+}
+
+bool same_grasp(const Grasp& a, const Grasp& b, const PlannerOptions& o) {
+  if ((a.centre - b.centre).norm() > o.duplicate_distance) return false;
+  if (std::acos(std::clamp(a.approach.dot(b.approach), -1.0, 1.0)) > o.duplicate_angle) return false;
+  // Closing lines: ±closing is the same jaw.
+  return std::acos(std::clamp(std::abs(a.closing.dot(b.closing)), 0.0, 1.0)) <= o.duplicate_angle;
+}
+
+}  // namespace
+
+GraspPlanner::GraspPlanner(const Mesh& completed, Obstacles obstacles, PlannerOptions options, const ArmReach* arm)
+    : mesh_(completed), object_(completed), obstacles_(std::move(obstacles)), options_(std::move(options)), arm_(arm) {
+  if (object_.triangles() == 0) throw std::invalid_argument("GraspPlanner: the completed mesh has no face");
+}
+
+Verdict GraspPlanner::check(Grasp& g, bool with_ik) const {
+  const Verdict v = check_grasp(g, object_, obstacles_, options_.gripper, options_.check);
+  if (v != Verdict::ok) return v;
+  if (with_ik && arm_ && !arm_->reachable(g)) return Verdict::no_ik;
+  return Verdict::ok;
+}
+
+Verdict GraspPlanner::member(const Grasp& seed, const GraspFamily& family, double phi, double alpha, Grasp& out,
+                             bool with_ik) const {
+  if (family.kind == GraspFamily::Kind::none) {
+    out = seed;
+  } else {
+    out = transform_grasp(seed, AxisFrame(family.axis), family.kind == GraspFamily::Kind::rotational ? phi : 0.0, alpha);
+  }
+  out.phi = phi;
+  out.alpha = alpha;
+  if (family.kind != GraspFamily::Kind::none) {
+    // Members stay on the completed shape's extent along the axis.
+    const double along = (out.centre - family.axis.point).dot(family.axis.direction.normalized());
+    if (along < family.alpha_min || along > family.alpha_max) return Verdict::no_contact;
+  }
+  return check(out, with_ik);
+}
+
+GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const {
+  Stopwatch clock;
+  GraspPlan plan;
+  const PlannerOptions& o = options_;
+  const bool rotational = family.kind == GraspFamily::Kind::rotational;
+  const bool linear = family.kind == GraspFamily::Kind::linear;
+  const AxisFrame frame(family.axis);
+  const double alpha_mid = 0.5 * (family.alpha_min + family.alpha_max);
+  const double cap_cos = std::cos(30.0 * M_PI / 180.0);
+
+  // 1. Approach sites: the seed slice of the shape (all of it without a family).
+  const std::vector<Site> sites = sample_sites(mesh_, o.surface_samples, rng);
+  std::vector<Site> slice;
+  for (const Site& s : sites) {
+    if (rotational) {
+      const double r = frame.radius_of(s.point);
+      if (r < 0.005 || std::abs(frame.phi_of(s.point - frame.o)) < 0.5 * o.delta_phi) slice.push_back(s);
+    } else if (linear) {
+      const double a = (s.point - frame.o).dot(frame.u);
+      if (std::abs(a - alpha_mid) < 0.5 * o.delta_alpha || std::abs(s.normal.dot(frame.u)) > cap_cos) slice.push_back(s);
+    } else {
+      slice.push_back(s);
+    }
+  }
+  if (!rotational && !linear && slice.size() > std::size_t(o.free_sites)) slice.resize(std::size_t(o.free_sites));
+
+  // 2. Seeds: approach along the inward normal, closing directions perpendicular, several depths.
+  //    Family seeds are checked without IK (another member may be reachable), then moved to the
+  //    family's reference (φ = 0, or mid-extent) and deduplicated.
+  const auto geometric = [&](Grasp& g) { return check_grasp(g, object_, obstacles_, o.gripper, o.check); };
+  for (const Site& s : slice) {
+    const Vec3 a = -s.normal;
+    const Vec3 e1 = perpendicular(a, Vec3::UnitZ()), e2 = a.cross(e1);
+    for (int k = 0; k < o.closing_directions; ++k) {
+      const double angle = M_PI * k / o.closing_directions;
+      for (double depth : o.depths) {
+        Grasp g;
+        g.approach = a;
+        g.closing = std::cos(angle) * e1 + std::sin(angle) * e2;
+        g.centre = s.point + depth * a;
+        ++plan.candidates;
+        Verdict v = geometric(g);
+        if (v == Verdict::ok && (rotational || linear)) {
+          // Move to the family's reference member and check it there.
+          double phi = 0.0, alpha = 0.0;
+          if (rotational) {
+            const Vec3 radial = g.centre - frame.o;
+            const double r = frame.radius_of(g.centre);
+            const Vec3 dir = r > 0.005 ? radial : (std::abs(g.approach.dot(frame.u)) < 0.99 ? g.approach : g.closing);
+            phi = frame.phi_of(dir);
+          } else if (std::abs(g.approach.dot(frame.u)) < cap_cos) {
+            alpha = (g.centre - frame.o).dot(frame.u) - alpha_mid;
+          }
+          if (phi != 0.0 || alpha != 0.0) {
+            g = transform_grasp(g, frame, -phi, -alpha);
+            v = geometric(g);
+          }
+        } else if (v == Verdict::ok && arm_ && !arm_->reachable(g)) {
+          v = Verdict::no_ik;
+        }
+        if (v != Verdict::ok) {
+          ++plan.rejected[std::size_t(v)];
+          continue;
+        }
+        bool duplicate = false;
+        for (const Grasp& other : plan.seeds) duplicate = duplicate || same_grasp(g, other, o);
+        if (duplicate) continue;
+        g.family = int(plan.seeds.size());
+        plan.seeds.push_back(g);
+      }
+    }
+  }
+
+  // 3. Families: every member checked, IK included.
+  if (!rotational && !linear) {
+    plan.grasps = plan.seeds;
+  } else {
+    const int around = int(std::lround(2.0 * M_PI / o.delta_phi));
+    for (const Grasp& seed : plan.seeds) {
+      std::vector<std::pair<double, double>> members;  // (φ, α)
+      if (rotational) {
+        for (int k = 0; k < around; ++k) members.emplace_back(k * o.delta_phi, 0.0);
+      } else if (std::abs(seed.approach.dot(frame.u)) >= cap_cos) {
+        members.emplace_back(0.0, 0.0);  // an end-cap grasp: moving along the axis leaves the cap
+      } else {
+        const int lo = int(std::ceil((family.alpha_min - alpha_mid) / o.delta_alpha - 1e-9));
+        const int hi = int(std::floor((family.alpha_max - alpha_mid) / o.delta_alpha + 1e-9));
+        for (int k = lo; k <= hi; ++k) members.emplace_back(0.0, k * o.delta_alpha);
+      }
+      for (const auto& [phi, alpha] : members) {
+        Grasp g;
+        ++plan.candidates;
+        const Verdict v = member(seed, family, phi, alpha, g);
+        if (v != Verdict::ok) {
+          ++plan.rejected[std::size_t(v)];
+          continue;
+        }
+        plan.grasps.push_back(g);
+      }
+    }
+  }
+  plan.plan_ms = clock.elapsed_ms();
+  return plan;
+}
+
+GraspPlan GraspPlanner::plan_superquadric(const Pose& world_T_shape, const Vec3& half_extents) const {
+  Stopwatch clock;
+  GraspPlan plan;
+  const Eigen::Matrix3d R = world_T_shape.linear();
+  const Vec3 centre = world_T_shape.translation();
+  int up_axis = 0;
+  R.row(2).cwiseAbs().maxCoeff(&up_axis);
+  const Vec3 up = R.col(up_axis) * (R(2, up_axis) >= 0.0 ? 1.0 : -1.0);
+  for (int i = 0; i < 3; ++i) {
+    for (double sign : {1.0, -1.0}) {
+      const Vec3 approach = sign * R.col(i);
+      if (approach.z() > 0.5) continue;  // would come up from below the table
+      for (int j = 0; j < 3; ++j) {
+        if (j == i) continue;
+        for (double h : options_.superquadric_heights) {
+          Grasp g;
+          g.approach = approach;
+          g.closing = R.col(j);
+          g.centre = centre + h * half_extents[up_axis] * up;
+          ++plan.candidates;
+          const Verdict v = check(g);
+          if (v != Verdict::ok) {
+            ++plan.rejected[std::size_t(v)];
+            continue;
+          }
+          g.family = int(plan.seeds.size());
+          plan.seeds.push_back(g);
+        }
+      }
+    }
+  }
+  plan.grasps = plan.seeds;
+  plan.plan_ms = clock.elapsed_ms();
+  return plan;
+}
+
+}  // namespace symgrasp::grasp
