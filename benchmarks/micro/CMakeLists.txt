@@ -23,3 +23,8 @@ set_target_properties(bench_extrusion PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMA
 add_executable(bench_arm bench_arm.cpp)
 target_link_libraries(bench_arm PRIVATE benchmark::benchmark symgrasp::arm)
 set_target_properties(bench_arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# Offscreen figures on OSMesa/llvmpipe: a 1024 x 768 figure (50k triangles, 5k points, boxes), read() + write_png.
+add_executable(bench_report bench_report.cpp)
+target_link_libraries(bench_report PRIVATE benchmark::benchmark symgrasp::report)
+set_target_properties(bench_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
