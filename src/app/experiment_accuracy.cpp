@@ -8,6 +8,7 @@
 #include <map>
 
 #include "app/experiments.hpp"
+#include "app/completion_config.hpp"
 #include "app/sim_config.hpp"
 #include "completion/extrusion/extrusion.hpp"
 #include "completion/surface/surface.hpp"
@@ -281,13 +282,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   s.poisson_max_points = std::size_t(a.integer("poisson_max_points", 20000,
       "Poisson meshes a completed cloud thinned to at most this many points (0: all)", 0, 100000000));
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
-  const io::ConfigSection e = config.section("extrusion", "rotational extrusion analysis (paper §III-B)");
-  completion::RotationalOptions& ro = s.rotational;
-  ro.pairs = int(e.integer("pairs", ro.pairs, "normal-line pair hypotheses", 10, 10000000));
-  ro.grid_cells = int(e.integer("grid_cells", ro.grid_cells, "cells a side of the (r, h) density grid (5-30 in the paper)", 2, 1000));
-  ro.energy = e.string("energy", ro.energy, "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"});
-  ro.hill_climbing.max_evaluations = int(e.integer("max_evaluations", ro.hill_climbing.max_evaluations,
-      "energy evaluations of the hill climbing (0: the RANSAC axis alone)", 0, 10000000));
+  read_extrusion(config, s.rotational, s.choice);
+  const completion::RotationalOptions& ro = s.rotational;
   // Ablation: named variants of the extrusion settings, each reported as its own method.
   const ExtrusionVariant base{"extrusion", ro, s.mesh};
   for (const auto& item : a.list("ablation", "named variants of the extrusion pipeline: {name, energy, grid_cells, "
@@ -312,10 +308,6 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
     for (const auto& v : s.variants) methods.push_back(v.name);
   }
   s.methods = methods;
-  s.choice.min_explained = e.number("min_explained", s.choice.min_explained,
-      "a kind of extrusion must explain this share of the normals", 0.0, 1.0);
-  s.choice.rotational_margin = e.number("rotational_margin", s.choice.rotational_margin,
-      "rotational wins ties within this share (a cylinder is also a prism)", 0.0, 1.0);
   s.linear.table = Plane{Vec3::UnitZ(), 0.0};
   return [s](ExperimentContext& ctx) {
     std::vector<std::string> variants;

@@ -9,5 +9,6 @@ Experiment dataset_experiment();
 Experiment simulate_experiment();
 Experiment table1_experiment();
 Experiment accuracy_experiment();
+Experiment table2_experiment();
 
 }  // namespace symgrasp::app

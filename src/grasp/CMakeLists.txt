@@ -1,4 +1,3 @@
 symgrasp_module(grasp
   SOURCES gripper.cpp collision.cpp grasp_check.cpp reach.cpp planner.cpp manipulability_search.cpp execution.cpp
-  PUBLIC symgrasp::core symgrasp::arm
-  PRIVATE fmt::fmt)
+  PUBLIC symgrasp::core symgrasp::arm)

@@ -1,7 +1,5 @@
 // Simulated execution of a planned grasp on the ground-truth object, replacing the paper's
 // physical trials (DESIGN §9): calibration error, approach, closing, friction and lifting.
-#include <fmt/format.h>
-
 #include <cmath>
 
 #include "grasp/grasp.hpp"
@@ -58,10 +56,9 @@ Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const 
   }
   // 4. Lift: gravity's moment about the contact axis must not turn the object out of the jaws.
   const Vec3 p = centre + 0.5 * (minus->t + plus->t) * closing;
-  const Vec3 gravity = -Vec3::UnitZ();
-  e.moment_arm = std::abs((com - p).dot(gravity.cross(closing)));
+  e.moment_arm = gravity_lever(com, p, closing);
   if (e.moment_arm > options.max_moment_arm) {
-    e.failure = fmt::format("the object would pivot out (moment arm {:.1f} mm)", 1e3 * e.moment_arm);
+    e.failure = "the object would pivot out";
     return e;
   }
   e.success = true;

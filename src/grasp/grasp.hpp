@@ -129,6 +129,7 @@ enum class Verdict {
   centre_outside,    ///< the grasp centre is not inside the object's material
   too_wide,          ///< width over the maximum aperture
   friction,          ///< a contact normal outside the friction cone about the closing line
+  pivot,             ///< gravity's lever about the contact axis over CheckOptions::max_moment_arm
   blocked_stroke,    ///< more material between the contacts and the open jaws
   collision_object,  ///< the swept gripper hits the object itself
   collision_table,
@@ -141,6 +142,10 @@ const char* to_string(Verdict v);
 struct CheckOptions {
   double friction = 0.5;           ///< Coulomb μ: cone half-angle atan(μ) = 26.6° (DESIGN §9)
   double approach_sweep = 0.10;    ///< m, the gripper approaches from this far back along the approach
+  /// m, reject grasps whose contact axis passes farther than this (horizontally, across the axis)
+  /// from the completed shape's centre of mass: the object would pivot out when lifted (the same
+  /// rule as execution's, on the completion). A negative value disables the check.
+  double max_moment_arm = 0.015;
 };
 
 /// \brief Checks a grasp candidate on `object` and fills its contacts, width and opening.
@@ -148,12 +153,15 @@ struct CheckOptions {
 /// The closing line through `candidate.centre` along `candidate.closing` must lie in the object's
 /// material at the centre; the contacts are where that material interval ends on each side, the
 /// centre is moved to their midpoint; the width must fit the aperture, both contact normals must
-/// lie within the friction cone about the closing line, no other material may lie within the open
+/// lie within the friction cone about the closing line, gravity's lever about the contact axis must
+/// stay within max_moment_arm (when a centre of mass is given), no other material may lie within the open
 /// jaws on that line, and the gripper swept along its approach with the jaws at `opening` must not
 /// touch the object, the table or the clutter.
 /// \return the verdict; on `ok`, `candidate` holds the contacts, width and opening.
+/// \param centre_of_mass of the object (world), for the pivot check; nullptr skips it.
 Verdict check_grasp(Grasp& candidate, const CollisionMesh& object, const Obstacles& obstacles,
-                    const GripperGeometry& gripper, const CheckOptions& options);
+                    const GripperGeometry& gripper, const CheckOptions& options,
+                    const Vec3* centre_of_mass = nullptr);
 
 // ---------------------------------------------------------------------------------------------
 // The arm that executes grasps (reach.cpp)
@@ -204,10 +212,15 @@ struct PlannerOptions {
   CheckOptions check;
   double delta_phi = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad, family step about a rotational axis
   double delta_alpha = 0.01;          ///< m, family step along an axis
-  int surface_samples = 4000;         ///< mesh points drawn as approach sites (families: those in the seed slice)
-  int free_sites = 300;               ///< sites kept without a family (the first drawn)
+  /// Approach sites: area-weighted surface samples kept in the seed slice (one δφ sector of a
+  /// rotational shape; the δα slab at mid-extent and the end caps of a linear one; all of a shape
+  /// without a family). Samples are drawn in batches until this many lie in the slice (at most
+  /// 200 batches of 10 000).
+  int sites = 500;
   int closing_directions = 4;         ///< closing directions per approach, over 180°
-  std::vector<double> depths{0.005, 0.015, 0.025, 0.035};  ///< m, grasp centre below the approach site
+  /// m, grasp centre below the approach site; the middle of the material under the site along
+  /// the approach (the axis of a can, the middle of a cup's wall) is always tried as well.
+  std::vector<double> depths{0.005, 0.015, 0.025, 0.035};
   /// Superquadric candidates: offsets of the grasp centre along the up-most shape axis, as
   /// fractions of the half extent (three heights, DESIGN §9 / issue 6).
   std::vector<double> superquadric_heights{-0.5, 0.0, 0.5};
@@ -222,7 +235,7 @@ struct GraspPlan {
   std::vector<Grasp> grasps;
   std::vector<Grasp> seeds;                 ///< valid seed grasps (family representatives)
   std::size_t candidates = 0;               ///< every candidate checked (seeds and family members)
-  std::array<std::size_t, 10> rejected{};   ///< per Verdict (index by int(Verdict))
+  std::array<std::size_t, 11> rejected{};   ///< per Verdict (index by int(Verdict))
   double plan_ms = 0.0;
 };
 
@@ -263,6 +276,7 @@ class GraspPlanner {
  private:
   Verdict check(Grasp& g, bool with_ik = true) const;
   Mesh mesh_;
+  Vec3 centre_of_mass_;
   CollisionMesh object_;
   Obstacles obstacles_;
   PlannerOptions options_;
@@ -327,7 +341,7 @@ struct Execution {
   bool success = false;
   /// Empty on success, else one of: "contact while approaching the object|table|clutter",
   /// "a finger missed the object", "contacts outside the friction cone",
-  /// "the object would pivot out (moment arm N mm)".
+  /// "the object would pivot out" (gravity's lever over ExecutionOptions::max_moment_arm).
   std::string failure;
   double width = 0.0;        ///< m, between the real contacts (0 if none)
   double moment_arm = 0.0;   ///< m

@@ -14,6 +14,7 @@ const char* to_string(Verdict v) {
     case Verdict::centre_outside: return "centre_outside";
     case Verdict::too_wide: return "too_wide";
     case Verdict::friction: return "friction";
+    case Verdict::pivot: return "pivot";
     case Verdict::blocked_stroke: return "blocked_stroke";
     case Verdict::collision_object: return "collision_object";
     case Verdict::collision_table: return "collision_table";
@@ -51,7 +52,7 @@ bool within_cone(const Vec3& normal, const Vec3& axis, double friction) {
 }
 
 Verdict check_grasp(Grasp& g, const CollisionMesh& object, const Obstacles& obstacles, const GripperGeometry& gripper,
-                    const CheckOptions& options) {
+                    const CheckOptions& options, const Vec3* centre_of_mass) {
   g.approach.normalize();
   g.closing = (g.closing - g.closing.dot(g.approach) * g.approach).normalized();
   const Vec3& b = g.closing;
@@ -75,6 +76,9 @@ Verdict check_grasp(Grasp& g, const CollisionMesh& object, const Obstacles& obst
   g.normals = {entry.normal, exit.normal};
   if (!within_cone(entry.normal, -b, options.friction) || !within_cone(exit.normal, b, options.friction))
     return Verdict::friction;
+  if (centre_of_mass && options.max_moment_arm >= 0.0 &&
+      gravity_lever(*centre_of_mass, g.centre, b) > options.max_moment_arm)
+    return Verdict::pivot;
   g.opening = std::min(width + gripper.opening_margin, gripper.max_aperture);
   // Other material between a contact and its open jaw would be met first on closing.
   for (const LineCrossing& h : hits) {
@@ -83,6 +87,12 @@ Verdict check_grasp(Grasp& g, const CollisionMesh& object, const Obstacles& obst
     if (a > 0.5 * width + 1e-9 && a < 0.5 * g.opening) return Verdict::blocked_stroke;
   }
   return swept_gripper_collision(gripper, g.world_T_tcp(), g.opening, options.approach_sweep, &object, obstacles);
+}
+
+double gravity_lever(const Vec3& centre_of_mass, const Vec3& contact_midpoint, const Vec3& contact_axis) {
+  // Gravity's torque about the contact axis u is m g (c − p)·(ĝ × u): its lever.
+  const Vec3 gravity = -Vec3::UnitZ();
+  return std::abs((centre_of_mass - contact_midpoint).dot(gravity.cross(contact_axis.normalized())));
 }
 
 Vec3 centre_of_mass(const Mesh& mesh) {

@@ -80,12 +80,12 @@ bool same_grasp(const Grasp& a, const Grasp& b, const PlannerOptions& o) {
 }  // namespace
 
 GraspPlanner::GraspPlanner(const Mesh& completed, Obstacles obstacles, PlannerOptions options, const ArmReach* arm)
-    : mesh_(completed), object_(completed), obstacles_(std::move(obstacles)), options_(std::move(options)), arm_(arm) {
+    : mesh_(completed), centre_of_mass_(centre_of_mass(completed)), object_(completed), obstacles_(std::move(obstacles)), options_(std::move(options)), arm_(arm) {
   if (object_.triangles() == 0) throw std::invalid_argument("GraspPlanner: the completed mesh has no face");
 }
 
 Verdict GraspPlanner::check(Grasp& g, bool with_ik) const {
-  const Verdict v = check_grasp(g, object_, obstacles_, options_.gripper, options_.check);
+  const Verdict v = check_grasp(g, object_, obstacles_, options_.gripper, options_.check, &centre_of_mass_);
   if (v != Verdict::ok) return v;
   if (with_ik && arm_ && !arm_->reachable(g)) return Verdict::no_ik;
   return Verdict::ok;
@@ -119,31 +119,44 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
   const double cap_cos = std::cos(30.0 * M_PI / 180.0);
 
   // 1. Approach sites: the seed slice of the shape (all of it without a family).
-  const std::vector<Site> sites = sample_sites(mesh_, o.surface_samples, rng);
-  std::vector<Site> slice;
-  for (const Site& s : sites) {
-    if (rotational) {
-      const double r = frame.radius_of(s.point);
-      if (r < 0.005 || std::abs(frame.phi_of(s.point - frame.o)) < 0.5 * o.delta_phi) slice.push_back(s);
-    } else if (linear) {
-      const double a = (s.point - frame.o).dot(frame.u);
-      if (std::abs(a - alpha_mid) < 0.5 * o.delta_alpha || std::abs(s.normal.dot(frame.u)) > cap_cos) slice.push_back(s);
-    } else {
-      slice.push_back(s);
+  const auto in_slice = [&](const Site& site) {
+    if (rotational)
+      return frame.radius_of(site.point) < 0.005 || std::abs(frame.phi_of(site.point - frame.o)) < 0.5 * o.delta_phi;
+    if (linear) {
+      const double a = (site.point - frame.o).dot(frame.u);
+      return std::abs(a - alpha_mid) < 0.5 * o.delta_alpha || std::abs(site.normal.dot(frame.u)) > cap_cos;
     }
-  }
-  if (!rotational && !linear && slice.size() > std::size_t(o.free_sites)) slice.resize(std::size_t(o.free_sites));
+    return true;
+  };
+  std::vector<Site> slice;
+  for (int batch = 0; batch < 200 && slice.size() < std::size_t(o.sites); ++batch)
+    for (const Site& site : sample_sites(mesh_, 10000, rng))
+      if (slice.size() < std::size_t(o.sites) && in_slice(site)) slice.push_back(site);
 
   // 2. Seeds: approach along the inward normal, closing directions perpendicular, several depths.
-  //    Family seeds are checked without IK (another member may be reachable), then moved to the
-  //    family's reference (φ = 0, or mid-extent) and deduplicated.
-  const auto geometric = [&](Grasp& g) { return check_grasp(g, object_, obstacles_, o.gripper, o.check); };
+  //    Family seeds are checked without IK and obstacles (another member may be reachable and
+  //    free), then moved to the family's reference (φ = 0, or mid-extent) and deduplicated.
+  // A family seed is checked against the object alone: the table and clutter may block it at the
+  // slice's φ or α but not at other members, which are all checked against everything.
+  Obstacles none;
+  none.table = false;
+  const Obstacles& seed_obstacles = rotational || linear ? none : obstacles_;
+  const auto geometric = [&](Grasp& g) {
+    return check_grasp(g, object_, seed_obstacles, o.gripper, o.check, &centre_of_mass_);
+  };
   for (const Site& s : slice) {
     const Vec3 a = -s.normal;
     const Vec3 e1 = perpendicular(a, Vec3::UnitZ()), e2 = a.cross(e1);
+    // The middle of the material under the site: its first exit along the approach, halved.
+    std::vector<double> depths = o.depths;
+    for (const LineCrossing& c : object_.crossings(s.point, a, 1e-6, object_.bounds().extents().norm()))
+      if (c.normal.dot(a) > 0.0) {
+        depths.push_back(0.5 * c.t);
+        break;
+      }
     for (int k = 0; k < o.closing_directions; ++k) {
       const double angle = M_PI * k / o.closing_directions;
-      for (double depth : o.depths) {
+      for (double depth : depths) {
         Grasp g;
         g.approach = a;
         g.closing = std::cos(angle) * e1 + std::sin(angle) * e2;

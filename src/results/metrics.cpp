@@ -42,6 +42,12 @@ const std::vector<MetricInfo>& metric_registry() {
       {"noise_model_mm", "mm", Better::kNeither, false, 0.005, "RMS of the noise model's sigma on the same pixels"},
       {"table_angle_deg", "deg", Better::kLower, false, 0.01, "angle between the perceived table normal and +z"},
       {"area_fraction", "", Better::kNeither, false, 0.001, "surface share of a cut view before holes"},
+      // Grasping (Table II).
+      {"success", "", Better::kHigher, false, 0.0, "share of simulated grasp executions that lift the object"},
+      {"grasps", "", Better::kNeither, false, 0.0, "grasps after collision, aperture and IK filtering"},
+      {"manipulability_final", "", Better::kHigher, false, 1e-6,
+       "Yoshikawa manipulability sqrt(det(J J^T)) after the eq. 4 search (m, rad)"},
+      {"manipulability_initial", "", Better::kNeither, false, 1e-6, "manipulability at the search's random start"},
       // Run health.
       {"failed_trials", "", Better::kLower, false, 0.0, "trials that ended with status failed"},
       {"ok_fraction", "", Better::kHigher, false, 0.0, "fraction of trials with status ok"},
@@ -54,6 +60,9 @@ const std::vector<MetricInfo>& metric_registry() {
       {"analysis_ms", "ms", Better::kLower, true, 0.0, "extrusion analysis: hypotheses, axis, refinement, revolve"},
       {"mesh_ms", "ms", Better::kLower, true, 0.0, "meshing of a completion (lathe or Poisson)"},
       {"perception_ms", "ms", Better::kLower, true, 0.0, "table, clusters, normals of one frame"},
+      {"completion_ms", "ms", Better::kLower, true, 0.0, "completion of one perceived object (Table II)"},
+      {"plan_ms", "ms", Better::kLower, true, 0.0, "grasp planning on a completion: candidates, families, collisions, IK"},
+      {"search_ms", "ms", Better::kLower, true, 0.0, "the eq. 4 manipulability search of one execution"},
   };
   return registry;
 }

@@ -1,0 +1,513 @@
+// Experiment `table2` (the paper's §V-B and Table II): objects at table locations among clutter,
+// seen by the simulated Kinect, completed by the extrusion pipeline or by symmetry mirroring + a
+// superquadric, grasps planned on the completion for the LWA3 arm, then executed in simulation on
+// the ground truth with calibration noise. Per cell (object, location, method, scene) the scene is
+// perceived, completed and planned once; each of `executions` draws a random feasible start, runs
+// the eq. 4 manipulability search and executes the result with its own calibration error.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "app/completion_config.hpp"
+#include "app/experiments.hpp"
+#include "app/sim_config.hpp"
+#include "completion/surface/surface.hpp"
+#include "grasp/grasp.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+using results::TrialRecord;
+
+const std::vector<std::string> kColumns{
+    "object", "paper_object", "location", "method", "trial", "execution", "sigma_scale", "kind", "points",
+    "completed_x_mm", "completed_y_mm", "completed_z_mm", "hollow",
+    "grasps", "seeds", "candidates", "rejected", "success", "failure", "width_mm", "moment_arm_mm", "manipulability_initial",
+    "manipulability_final", "search_moves", "completion_ms", "plan_ms", "search_ms"};
+
+/// The paper's Table II (3 trials per object and location): success % and grasp counts.
+struct PaperCell {
+  double extrusion_success, superquadric_success;
+  int extrusion_grasps, superquadric_grasps;
+};
+const std::map<std::string, std::map<std::string, PaperCell>>& paper_table2() {
+  static const std::map<std::string, std::map<std::string, PaperCell>> t = {
+      {"creamer", {{"B4", {100, 100, 1040, 11}}, {"C3", {0, 100, 800, 7}}, {"C4", {100, 100, 1270, 10}}}},
+      {"dove", {{"B4", {100, 100, 900, 11}}, {"C3", {0, 100, 400, 3}}, {"C4", {100, 100, 320, 5}}}},
+      {"roll", {{"B4", {0, 0, 1200, 7}}, {"C3", {0, 66, 2200, 1}}, {"C4", {100, 0, 800, 5}}}},
+      {"micro", {{"B4", {100, 100, 640, 11}}, {"C3", {0, 100, 800, 7}}, {"C4", {100, 100, 1020, 13}}}},
+  };
+  return t;
+}
+
+struct Table2Settings {
+  sim::KinectCamera camera;
+  sim::SensorOptions sensor;
+  perception::PerceptionOptions perception;
+  completion::SymmetryOptions symmetry;
+  completion::SuperquadricOptions superquadric;
+  double size_max_factor = 1.5;
+  completion::RotationalOptions rotational;
+  completion::LinearOptions linear;
+  completion::ExtrusionChoiceOptions choice;
+  std::vector<ClutterSpec> clutter;
+  std::vector<std::string> methods, paper_names;
+  int executions = 20;
+  std::vector<double> sigma_scales{1.0};
+  int lathe_segments = 72;
+  grasp::PlannerOptions planner;
+  grasp::SearchOptions search;
+  grasp::ExecutionOptions execution;
+  double clutter_margin = 0.005;
+};
+
+/// What planning sees of a perceived clutter object: the box of its points in world x-y, from the
+/// table up to its highest point, grown by `margin` (the unseen back is unknown: a box is the
+/// conservative stand-in).
+Mesh clutter_box(const Cloud& cloud, double table_z, double margin) {
+  const Box3 b = bounding_box(cloud.points);
+  Mesh m = make_extruded_polygon({{b.min.x() - margin, b.min.y() - margin},
+                                  {b.max.x() + margin, b.min.y() - margin},
+                                  {b.max.x() + margin, b.max.y() + margin},
+                                  {b.min.x() - margin, b.max.y() + margin}},
+                                 b.max.z() + margin - table_z);
+  for (Vec3& v : m.vertices) v.z() += table_z;
+  return m;
+}
+
+struct Completed {
+  Mesh mesh;
+  grasp::GraspFamily family;
+  std::string kind;
+  bool hollow = false;  ///< a rotational profile with an inner wall
+  bool superquadric = false;
+  Pose world_T_shape = Pose::Identity();
+  Vec3 half_extents = Vec3::Zero();
+};
+
+Completed complete_view(const View& view, const Table2Settings& s, const std::string& method, RandomStream& rng) {
+  Completed c;
+  if (method == "superquadric") {
+    std::vector<Vec3> input = view.cloud.points;
+    const completion::SymmetryResult sym = completion::find_symmetry(view, s.symmetry);
+    if (sym.found) input = sym.completed.points;
+    completion::SuperquadricOptions sq = s.superquadric;
+    sq.size_max = s.size_max_factor * bounding_box(view.cloud.points).extents().maxCoeff();
+    sq.table = view.table;
+    const completion::SuperquadricFit fit = completion::fit_superquadric(input, sq);
+    c.mesh = completion::mesh_superquadric(fit.shape, 64);
+    c.kind = sym.found ? "superquadric+mirror" : "superquadric";
+    c.superquadric = true;
+    c.world_T_shape = fit.shape.world_T_sq;
+    c.half_extents = fit.shape.size;
+    return c;
+  }
+  completion::LinearOptions linear = s.linear;
+  linear.table = view.table;
+  const completion::ExtrusionChoice choice = completion::choose_extrusion(view.cloud, s.rotational, linear, s.choice, rng);
+  c.kind = choice.kind;
+  if (choice.kind == "none")
+    throw std::runtime_error(fmt::format("no extrusion explains the cloud (rotational {:.2f}, linear {:.2f} of the normals)",
+                                         choice.rotational_score, choice.linear_score));
+  if (choice.kind == "rotational") {
+    const auto& f = choice.rotational;
+    c.mesh = completion::lathe_mesh(f.axis, f.profile, s.lathe_segments);
+    c.hollow = f.hollow;
+
+    c.family.kind = grasp::GraspFamily::Kind::rotational;
+    c.family.axis = Line{f.axis.point, f.axis.direction.normalized()};
+    c.family.alpha_min = std::numeric_limits<double>::infinity();
+    c.family.alpha_max = -std::numeric_limits<double>::infinity();
+    for (const Vec2& p : f.profile) {
+      c.family.alpha_min = std::min(c.family.alpha_min, p.y());
+      c.family.alpha_max = std::max(c.family.alpha_max, p.y());
+    }
+  } else {
+    const auto& f = choice.linear;
+    c.mesh = completion::extrusion_mesh(f.world_T_profile, f.polygon, f.w_min, f.w_max);
+    c.family.kind = grasp::GraspFamily::Kind::linear;
+    c.family.axis = Line{f.world_T_profile.translation(), f.world_T_profile.linear().col(2)};
+    c.family.alpha_min = f.w_min;
+    c.family.alpha_max = f.w_max;
+  }
+  return c;
+}
+
+/// One cell: perceive, complete, plan once; then every execution. Returns the execution rows (or
+/// one failed row).
+std::vector<TrialRecord> table2_cell(const ExperimentContext& ctx, const Table2Settings& s,
+                                     const std::vector<LoadedObject>& clutter, const TrialSpec& t) {
+  const LoadedObject& target = ctx.objects[t.object];
+  const std::string& method = t.variant;
+  TrialRecord base;
+  base.set("object", target.spec.full_name());
+  base.set("paper_object", t.object < s.paper_names.size() ? s.paper_names[t.object] : "");
+  base.set("location", t.location);
+  base.set("method", method);
+  base.set("trial", t.trial);
+  auto failed = [&](const std::string& reason) {
+    TrialRecord r = base;
+    r.status = "failed";
+    r.reason = reason;
+    return std::vector<TrialRecord>{r};
+  };
+  const TableLocation location = table_location(t.location);
+  sim::Scene scene;
+  scene.add(target.spec.full_name(), target.mesh.mesh, location);
+  for (std::size_t i = 0; i < clutter.size(); ++i) {
+    // Clutter standing on the target's own cell is left out of that scene.
+    if ((s.clutter[i].location.xy - location.xy).norm() < 0.05) continue;
+    scene.add(clutter[i].spec.full_name(), clutter[i].mesh.mesh, s.clutter[i].location, true);
+  }
+  const sim::RayCaster caster(scene);
+  // The stream keys have no variant: both methods see the same frame and the same calibration errors.
+  const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
+  const perception::Perception seen =
+      perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  const View* view = object_view(seen, frame.clean.object_id, 1);  // Scene::objects[0]
+  if (!view) return failed("perception found no cluster on the object");
+  base.set("points", view->cloud.size());
+
+  RandomStream completion_rng = ctx.stream(t, "extrusion");
+  Stopwatch clock;
+  Completed completed;
+  try {
+    completed = complete_view(*view, s, method, completion_rng);
+  } catch (const std::exception& e) {
+    return failed(std::string("completion: ") + e.what());
+  }
+  base.set("completion_ms", clock.elapsed_ms());
+  base.set("kind", completed.kind);
+  const Vec3 extent = bounding_box(completed.mesh.vertices).extents();  // world axes: a first look at the fit's size
+  base.set("completed_x_mm", extent.x() * 1e3);
+  base.set("completed_y_mm", extent.y() * 1e3);
+  base.set("completed_z_mm", extent.z() * 1e3);
+  base.set("hollow", completed.hollow);
+
+  // Planning sees the perceived table and the perceived clutter; execution the truth.
+  grasp::Obstacles planned_obstacles;
+  planned_obstacles.table_z = -view->table.offset / view->table.normal.z();
+  std::vector<std::unique_ptr<grasp::CollisionMesh>> seen_clutter;
+  for (const auto& o : seen.objects) {
+    if (&o.view == view) continue;
+    seen_clutter.push_back(std::make_unique<grasp::CollisionMesh>(
+        clutter_box(o.view.cloud, planned_obstacles.table_z, s.clutter_margin)));
+    planned_obstacles.clutter.push_back(seen_clutter.back().get());
+  }
+  const grasp::ArmReach arm;
+  const grasp::GraspPlanner planner(completed.mesh, planned_obstacles, s.planner, &arm);
+  RandomStream plan_rng = ctx.stream(t, "grasp");
+  const grasp::GraspPlan plan = completed.superquadric
+                                    ? planner.plan_superquadric(completed.world_T_shape, completed.half_extents)
+                                    : planner.plan(completed.family, plan_rng);
+  base.set("grasps", plan.grasps.size());
+  base.set("seeds", plan.seeds.size());
+  base.set("candidates", plan.candidates);
+  std::string rejected;  // "verdict:count ..." of the candidates the planner turned down
+  for (std::size_t v = 1; v < plan.rejected.size(); ++v)
+    if (plan.rejected[v])
+      rejected += fmt::format("{}{}:{}", rejected.empty() ? "" : " ", grasp::to_string(grasp::Verdict(v)), plan.rejected[v]);
+  base.set("rejected", rejected);
+  base.set("plan_ms", plan.plan_ms);
+
+  const Mesh truth_mesh = transformed(target.mesh.mesh, scene.objects[0].world_T_object);
+  const grasp::CollisionMesh truth(truth_mesh);
+  const Vec3 com = grasp::centre_of_mass(truth_mesh);
+  grasp::Obstacles true_obstacles;
+  std::vector<std::unique_ptr<grasp::CollisionMesh>> true_clutter;
+  for (std::size_t i = 1; i < scene.objects.size(); ++i) {
+    true_clutter.push_back(std::make_unique<grasp::CollisionMesh>(
+        transformed(scene.objects[i].mesh, scene.objects[i].world_T_object)));
+    true_obstacles.clutter.push_back(true_clutter.back().get());
+  }
+  std::size_t before_ik = plan.grasps.size() + plan.rejected[std::size_t(grasp::Verdict::no_ik)];
+
+  std::vector<TrialRecord> rows;
+  const RandomStream executions = ctx.stream(t, "execution");
+  for (std::size_t k = 0; k < s.sigma_scales.size(); ++k) {
+    grasp::ExecutionOptions eo = s.execution;
+    eo.sigma_translation *= s.sigma_scales[k];
+    eo.sigma_rotation *= s.sigma_scales[k];
+    for (int e = 0; e < s.executions; ++e) {
+      TrialRecord r = base;
+      r.set("execution", e);
+      r.set("sigma_scale", s.sigma_scales[k]);
+      RandomStream rng = executions.substream(k * std::uint64_t(s.executions) + std::uint64_t(e));
+      Stopwatch search_clock;
+      const auto start = grasp::random_start(plan, arm, s.search, rng);
+      if (!start) {
+        r.set("success", 0.0);
+        r.set("failure", before_ik ? "no reachable grasp (no IK)" : "no grasp");
+        rows.push_back(r);
+        continue;
+      }
+      const grasp::Grasp& seed = plan.seeds.at(std::size_t(start->grasp.family));
+      const grasp::SearchResult found =
+          grasp::optimize_manipulability(planner, completed.family, seed, start->grasp, start->solution, s.search);
+      r.set("search_ms", search_clock.elapsed_ms());
+      r.set("manipulability_initial", found.manipulability_initial);
+      r.set("manipulability_final", found.manipulability_final);
+      r.set("search_moves", found.moves);
+      const Pose error = grasp::sample_calibration_error(rng, eo, found.grasp.centre);
+      const grasp::Execution x =
+          grasp::execute_grasp(found.grasp, truth, com, true_obstacles, s.planner.gripper, eo, error);
+      r.set("success", x.success ? 1.0 : 0.0);  // numeric, so that summaries average it
+      r.set("failure", x.failure);
+      r.set("width_mm", x.width * 1e3);
+      r.set("moment_arm_mm", x.moment_arm * 1e3);
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+/// Wilson score interval of a binomial proportion (95 %: z = 1.96).
+std::pair<double, double> wilson(double successes, double n, double z = 1.96) {
+  if (n <= 0) return {std::nan(""), std::nan("")};
+  const double p = successes / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+struct CellStats {
+  int executions = 0, successes = 0, failed_rows = 0;
+  double grasps = std::nan("");
+};
+
+CellStats cell_stats(const ExperimentContext& ctx, const std::string& object, const std::string& location,
+                     const std::string& method, double scale) {
+  CellStats c;
+  double grasps = 0;
+  int scenes = 0;
+  for (const auto& r : ctx.records) {
+    if (r.text("object") != object || r.text("location") != location || r.text("method") != method) continue;
+    if (r.status != "ok") {
+      ++c.failed_rows;
+      continue;
+    }
+    if (std::abs(r.number("sigma_scale") - scale) > 1e-12) continue;
+    ++c.executions;
+    c.successes += r.number("success") == 1.0;
+    if (r.number("execution") == 0) grasps += r.number("grasps"), ++scenes;
+  }
+  if (scenes) c.grasps = grasps / scenes;
+  return c;
+}
+
+std::string markdown(const ExperimentContext& ctx, const Table2Settings& s) {
+  using results::format_number;
+  const double scale = s.sigma_scales.front();
+  std::vector<std::string> header{"", "method"};
+  std::vector<std::pair<std::size_t, std::string>> cells;  // (object index, location)
+  for (std::size_t o = 0; o < ctx.objects.size(); ++o)
+    for (const auto& loc : ctx.locations) {
+      const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
+      header.push_back(fmt::format("{} {}", paper.empty() ? ctx.objects[o].spec.name : paper, loc));
+      cells.emplace_back(o, loc);
+    }
+  auto paper_cell = [&](std::size_t o, const std::string& loc) -> const PaperCell* {
+    if (o >= s.paper_names.size()) return nullptr;
+    const auto it = paper_table2().find(s.paper_names[o]);
+    if (it == paper_table2().end()) return nullptr;
+    const auto jt = it->second.find(loc);
+    return jt == it->second.end() ? nullptr : &jt->second;
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (const char* what : {"success", "grasps"}) {
+    for (const auto& method : s.methods) {
+      std::vector<std::string> ours{what == std::string("success") ? "Success" : "Grasps", method};
+      std::vector<std::string> paper{"", method + " (paper)"};
+      for (const auto& [o, loc] : cells) {
+        const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, scale);
+        const PaperCell* p = paper_cell(o, loc);
+        if (what == std::string("success")) {
+          if (c.executions) {
+            const auto [lo, hi] = wilson(c.successes, c.executions);
+            ours.push_back(fmt::format("{:.0f} % [{:.0f}–{:.0f}]", 100.0 * c.successes / c.executions, 100 * lo, 100 * hi));
+          } else {
+            ours.push_back(c.failed_rows ? "failed" : "–");
+          }
+          paper.push_back(p ? fmt::format("{:.0f} %", method == "extrusion" ? p->extrusion_success : p->superquadric_success) : "–");
+        } else {
+          ours.push_back(format_number(c.grasps, 0));
+          paper.push_back(p ? std::to_string(method == "extrusion" ? p->extrusion_grasps : p->superquadric_grasps) : "–");
+        }
+      }
+      rows.push_back(ours);
+      if (!s.paper_names.empty()) rows.push_back(paper);
+    }
+  }
+  std::string md = fmt::format(
+      "# Table II: grasping household objects ({})\n\n"
+      "Success: share of simulated executions that lift the object, with the 95 % Wilson interval "
+      "({} executions per cell, calibration noise σ = {:.1f} mm and {:.1f}°; each execution starts the eq. 4 search "
+      "from a random feasible grasp). Grasps: grasps after collision, aperture and IK filtering, planned once per "
+      "scene. The paper: 3 trials per object and location on the real robot. Seed {}.\n\n",
+      ctx.name(), s.executions, 1e3 * s.execution.sigma_translation * scale,
+      s.execution.sigma_rotation * scale * 180 / M_PI, ctx.seed());
+  md += results::markdown_table(header, rows);
+
+  // Failure reasons, per method.
+  md += "\n## Why executions failed\n\n";
+  std::vector<std::vector<std::string>> reasons;
+  for (const auto& method : s.methods) {
+    std::map<std::string, int> count;
+    for (const auto& r : ctx.records)
+      if (r.text("method") == method) {
+        if (r.status != "ok") ++count["trial failed: " + r.reason];
+        else if (!r.text("failure").empty()) ++count[r.text("failure")];
+      }
+    for (const auto& [why, n] : count) reasons.push_back({method, why, std::to_string(n)});
+  }
+  md += results::markdown_table({"method", "failure", "executions"}, reasons);
+
+  if (s.sigma_scales.size() > 1) {
+    md += "\n## Success against calibration noise\n\n";
+    std::vector<std::vector<std::string>> sweep;
+    for (double k : s.sigma_scales) {
+      std::vector<std::string> row{format_number(1e3 * s.execution.sigma_translation * k, 1),
+                                   format_number(s.execution.sigma_rotation * k * 180 / M_PI, 1)};
+      for (const auto& method : s.methods) {
+        int n = 0, ok = 0;
+        for (const auto& [o, loc] : cells) {
+          const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, k);
+          n += c.executions;
+          ok += c.successes;
+        }
+        const auto [lo, hi] = wilson(ok, n);
+        row.push_back(n ? fmt::format("{:.0f} % [{:.0f}–{:.0f}]", 100.0 * ok / n, 100 * lo, 100 * hi) : "–");
+      }
+      sweep.push_back(row);
+    }
+    std::vector<std::string> h{"σ translation (mm)", "σ rotation (deg)"};
+    for (const auto& m : s.methods) h.push_back(m);
+    md += results::markdown_table(h, sweep);
+  }
+  return md;
+}
+
+std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& config) {
+  Table2Settings s;
+  s.camera = read_camera(config);
+  s.sensor = read_sensor(config);
+  s.perception = read_perception(config);
+  s.symmetry = read_symmetry(config);
+  // Table II scenes stand objects on the perceived table: the superquadric rests on it and
+  // touches it (without the prior a partial view of a flat soap bar fits a shape 5 times its height).
+  completion::SuperquadricOptions sq_defaults;
+  sq_defaults.rest_on_table = true;
+  sq_defaults.table_contact = true;
+  s.superquadric = read_superquadric(config, s.size_max_factor, sq_defaults);
+  read_extrusion(config, s.rotational, s.choice);
+  s.clutter = read_clutter(config);
+  const io::ConfigSection t = config.section("table2", "options of the Table II experiment");
+  s.methods = t.strings("methods", {"extrusion", "superquadric"}, "completion methods: extrusion and/or superquadric");
+  for (const auto& m : s.methods)
+    if (m != "extrusion" && m != "superquadric") t.fail("methods", "'" + m + "' is not one of extrusion, superquadric");
+  s.paper_names = t.strings("paper", {}, "the paper's object each config object stands in for, in order "
+                            "(creamer, dove, roll, micro), for the paper's numbers beside ours");
+  for (const auto& p : s.paper_names)
+    if (!p.empty() && !paper_table2().count(p)) t.fail("paper", "'" + p + "' is not one of creamer, dove, roll, micro");
+  s.executions = int(t.integer("executions", 20, "simulated executions per planned scene, each with its own "
+                               "calibration error and search start", 1, 100000));
+  s.lathe_segments = int(t.integer("lathe_segments", 72, "facets around the axis of a rotational completion's mesh", 8, 4096));
+  s.clutter_margin = t.number("clutter_margin", s.clutter_margin, "perceived clutter is planned around as its box "
+                              "grown by this, m", 0.0, 0.1);
+
+  const io::ConfigSection g = config.section("grasp", "the gripper and the grasp planner (docs/CONVENTIONS.md §11)");
+  grasp::GripperGeometry& gr = s.planner.gripper;
+  gr.max_aperture = g.number("max_aperture", gr.max_aperture, "largest jaw opening, m (Schunk: 0.07)", 0.005, 1.0);
+  gr.opening_margin = g.number("opening_margin", gr.opening_margin, "the jaws open to the planned width plus this, m", 0.0, 0.2);
+  gr.finger_length = g.number("finger_length", gr.finger_length, "finger length along the approach, m", 0.005, 0.5);
+  gr.finger_thickness = g.number("finger_thickness", gr.finger_thickness, "finger thickness along the closing direction, m", 0.001, 0.1);
+  gr.finger_width = g.number("finger_width", gr.finger_width, "finger width across, m", 0.001, 0.2);
+  gr.tip_depth = g.number("tip_depth", gr.tip_depth, "fingertips past the grasp centre along the approach, m", 0.0, 0.2);
+  gr.palm_depth = g.number("palm_depth", gr.palm_depth, "palm depth along the approach, m", 0.001, 0.5);
+  gr.palm_width = g.number("palm_width", gr.palm_width, "palm width across, m", 0.001, 0.5);
+  s.planner.check.friction = g.number("friction", s.planner.check.friction, "Coulomb friction coefficient of the contacts", 0.0, 10.0);
+  s.planner.check.approach_sweep = g.number("approach_sweep", s.planner.check.approach_sweep,
+                                            "the gripper approaches from this far back, m", 0.0, 1.0);
+  s.planner.check.max_moment_arm = g.number("max_moment_arm", s.planner.check.max_moment_arm,
+      "reject grasps whose contact axis passes farther than this from the completion's centre of mass, m "
+      "(negative: no check)", -1.0, 1.0);
+  s.planner.delta_phi = g.number("delta_phi_deg", 5.0, "family step about a rotational axis, deg", 0.1, 90.0) * M_PI / 180;
+  s.planner.delta_alpha = g.number("delta_alpha", s.planner.delta_alpha, "family step along an axis, m", 1e-4, 0.5);
+  s.planner.sites = int(g.integer("sites", s.planner.sites, "approach sites in the seed slice of the shape "
+                                  "(one δφ sector, the δα slab and the caps; all of a superquadric)", 1, 1000000));
+  s.planner.closing_directions = int(g.integer("closing_directions", s.planner.closing_directions,
+                                               "closing directions per approach over 180°", 1, 360));
+  s.planner.depths = g.numbers("depths", s.planner.depths, "grasp centre depths below the approach site, m");
+  if (s.planner.depths.empty()) g.fail("depths", "expected at least one depth");
+  s.search.delta_phi = s.planner.delta_phi;
+  s.search.delta_alpha = s.planner.delta_alpha;
+  s.search.delta_psi = g.number("delta_psi_deg", 5.0, "eq. 4 step of the arm angle, deg", 0.1, 90.0) * M_PI / 180;
+  s.execution.friction = s.planner.check.friction;
+  s.execution.approach_sweep = s.planner.check.approach_sweep;
+
+  const io::ConfigSection x = config.section("execution", "simulated execution on the ground truth");
+  s.execution.sigma_translation = x.number("sigma_translation", s.execution.sigma_translation,
+                                           "calibration error, per axis, m", 0.0, 1.0);
+  s.execution.sigma_rotation = x.number("sigma_rotation_deg", 2.0, "calibration error about a random axis, deg", 0.0, 90.0) * M_PI / 180;
+  s.execution.max_moment_arm = x.number("max_moment_arm", s.execution.max_moment_arm,
+                                        "gravity's lever about the contact axis before the object pivots out, m", 0.0, 1.0);
+  s.sigma_scales = x.numbers("sigma_scales", {1.0}, "calibration noise multipliers (a sweep: one row set per value)");
+  if (s.sigma_scales.empty()) x.fail("sigma_scales", "expected at least one value");
+  for (double k : s.sigma_scales)
+    if (!(k >= 0.0)) x.fail("sigma_scales", "expected values >= 0");
+
+  return [s](ExperimentContext& ctx) {
+    const std::vector<LoadedObject> clutter = load_clutter(s.clutter, *ctx.resolver, ctx.out_dir() / "meshes");
+    std::mutex mutex;
+    std::map<std::tuple<std::size_t, std::string, int, std::string>, std::vector<TrialRecord>> rows;
+    const std::vector<TrialSpec> cells = ctx.all_trials(s.methods);
+    ctx.run_trials(cells, [&](const TrialSpec& t) {
+      std::vector<TrialRecord> r = table2_cell(ctx, s, clutter, t);
+      TrialRecord cell = r.front();
+      std::lock_guard<std::mutex> lock(mutex);
+      rows[{t.object, t.location, t.trial, t.variant}] = std::move(r);
+      return cell;
+    });
+    // One row per execution, in trial order; a cell that failed (or threw) keeps its one row.
+    std::vector<TrialRecord> expanded;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const TrialSpec& t = cells[i];
+      const auto it = rows.find({t.object, t.location, t.trial, t.variant});
+      if (it == rows.end() || ctx.records[i].status != "ok") {
+        TrialRecord r = ctx.records[i];
+        r.set("method", t.variant);
+        expanded.push_back(r);
+        continue;
+      }
+      for (auto& r : it->second) expanded.push_back(std::move(r));
+    }
+    ctx.records = std::move(expanded);
+    for (const auto& method : s.methods) {
+      std::vector<TrialRecord> subset;
+      for (const auto& r : ctx.records)
+        if (r.text("method") == method && std::abs(r.number("sigma_scale") - s.sigma_scales.front()) < 1e-12)
+          subset.push_back(r);
+      for (const char* metric : {"success", "manipulability_final"}) {
+        auto e = results::summarize(subset, method, metric, "mean");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+      for (const char* metric : {"grasps", "plan_ms", "completion_ms"}) {
+        auto e = results::summarize(subset, method, metric, "median");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+    }
+    ctx.write_output("table2.csv", results::to_csv(ctx.records, kColumns));
+    ctx.write_output("table2.md", markdown(ctx, s));
+  };
+}
+
+}  // namespace
+
+Experiment table2_experiment() {
+  return {"table2", "the paper's Table II: grasps planned on extrusion and superquadric completions among clutter, "
+          "executed in simulation with calibration noise", true, prepare_table2};
+}
+
+}  // namespace symgrasp::app
