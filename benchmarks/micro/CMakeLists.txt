@@ -28,3 +28,8 @@ set_target_properties(bench_arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BIN
 add_executable(bench_report bench_report.cpp)
 target_link_libraries(bench_report PRIVATE benchmark::benchmark symgrasp::report)
 set_target_properties(bench_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# Grasp planning: all grasps of a can (families, collisions, IK), the eq. 4 search, one execution.
+add_executable(bench_grasp bench_grasp.cpp)
+target_link_libraries(bench_grasp PRIVATE benchmark::benchmark symgrasp::grasp)
+set_target_properties(bench_grasp PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -143,6 +143,23 @@ const std::vector<CompletionMethod>& completion_methods();
 /// `bench complete`: 0 ok, 1 internal error, 2 bad input.
 int complete_command(const CompleteOptions& options);
 
+/// Options of `bench grasp`.
+struct GraspOptions {
+  fs::path mesh;                          ///< any format assimp reads; normalized like dataset meshes
+  std::string units = "auto";             ///< mm | cm | m | auto (docs/CONVENTIONS.md §6)
+  std::string location = "C3";            ///< table location the object stands at
+  std::string family = "rotational";      ///< rotational | linear | none
+  Vec3 axis_point = Vec3::Zero();         ///< family axis, object frame (normalized mesh), m
+  Vec3 axis_direction = Vec3::UnitZ();    ///< object frame
+  bool arm = true;                        ///< IK-filter with the LWA3 and run the eq. 4 search
+  double opening_margin = 0.010;          ///< m, the jaws open to width + this
+  std::uint64_t seed = 1;
+  fs::path out;                           ///< folder for grasps.json
+};
+
+/// `bench grasp`: 0 ok, 1 internal error, 2 bad input.
+int grasp_command(const GraspOptions& options);
+
 /// `bench run`: returns the exit code (0 ok, 1 internal error, 2 bad input).
 int run_command(const RunOptions& options);
 /// `bench list WHAT` (all, experiments, datasets, objects, locations, metrics).

@@ -417,7 +417,7 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
   s.clutter_margin = t.number("clutter_margin", s.clutter_margin, "perceived clutter is planned around as its box "
                               "grown by this, m", 0.0, 0.1);
 
-  const io::ConfigSection g = config.section("grasp", "the gripper and the grasp planner (docs/CONVENTIONS.md §11)");
+  const io::ConfigSection g = config.section("grasp", "the gripper and the grasp planner (docs/CONVENTIONS.md §12)");
   grasp::GripperGeometry& gr = s.planner.gripper;
   gr.max_aperture = g.number("max_aperture", gr.max_aperture, "largest jaw opening, m (Schunk: 0.07)", 0.005, 1.0);
   gr.opening_margin = g.number("opening_margin", gr.opening_margin, "the jaws open to the planned width plus this, m", 0.0, 0.2);

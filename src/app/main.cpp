@@ -52,6 +52,27 @@ int main(int argc, char** argv) {
   complete_cmd->add_option("--up", up, "table normal X,Y,Z in the cloud's frame (default 0,0,1)")->delimiter(',')->expected(3);
   complete_cmd->add_option("-o,--out", complete.out, "output folder")->required();
 
+  app::GraspOptions grasp;
+  std::vector<double> axis_point, axis_direction;
+  std::string arm = "on";
+  long long grasp_seed = 1;
+  auto* grasp_cmd = cli.add_subcommand("grasp", "plan grasps for a mesh standing at a table location, as JSON");
+  grasp_cmd->add_option("--mesh", grasp.mesh, "the object's mesh (OBJ, PLY, STL, glTF, ...)")->required()->check(CLI::ExistingFile);
+  grasp_cmd->add_option("--units", grasp.units, "units of the mesh file: auto | mm | cm | m")
+      ->check(CLI::IsMember({"auto", "mm", "cm", "m"}));
+  grasp_cmd->add_option("--location", grasp.location, "table location, e.g. C3 (see bench list locations)");
+  grasp_cmd->add_option("--family", grasp.family, "grasp family: rotational | linear | none")
+      ->check(CLI::IsMember({"rotational", "linear", "none"}));
+  grasp_cmd->add_option("--axis-point", axis_point, "family axis point X,Y,Z in the normalized object frame, m "
+                                                    "(default 0,0,0: the footprint's centre on the table)")
+      ->delimiter(',')->expected(3);
+  grasp_cmd->add_option("--axis-direction", axis_direction, "family axis direction X,Y,Z, object frame (default 0,0,1)")
+      ->delimiter(',')->expected(3);
+  grasp_cmd->add_option("--arm", arm, "filter by the LWA3's IK and run the eq. 4 search: on | off")->check(CLI::IsMember({"on", "off"}));
+  grasp_cmd->add_option("--margin", grasp.opening_margin, "jaw opening margin over the width, m")->check(CLI::Range(0.0, 0.2));
+  grasp_cmd->add_option("--seed", grasp_seed, "seed of the site sampling and the search start")->check(CLI::NonNegativeNumber);
+  grasp_cmd->add_option("-o,--out", grasp.out, "output folder")->required();
+
   std::string what = "all", list_meshes;
   auto* list_cmd = cli.add_subcommand("list", "list experiments, datasets, objects, locations and metrics");
   list_cmd->add_option("what", what, "all | experiments | datasets | objects | locations | metrics");
@@ -82,6 +103,13 @@ int main(int argc, char** argv) {
   }
   if (*list_cmd) return app::list_command(what, list_meshes.empty() ? std::nullopt : std::optional<std::filesystem::path>(list_meshes));
   if (*check_cmd) return app::check_command(baseline, results_file, update, reason);
+  if (*grasp_cmd) {
+    if (axis_point.size() == 3) grasp.axis_point = Vec3(axis_point[0], axis_point[1], axis_point[2]);
+    if (axis_direction.size() == 3) grasp.axis_direction = Vec3(axis_direction[0], axis_direction[1], axis_direction[2]);
+    grasp.arm = arm == "on";
+    grasp.seed = std::uint64_t(grasp_seed);
+    return app::grasp_command(grasp);
+  }
   if (*complete_cmd) {
     complete.symmetry = symmetry == "on";
     if (viewpoint.size() == 3) complete.viewpoint = Vec3(viewpoint[0], viewpoint[1], viewpoint[2]);

@@ -4,7 +4,7 @@
 //
 // Paper: Quispe, Milville, Gutiérrez, Erdogan, Stilman, Christensen, Ben Amor, "Exploiting
 // Symmetries and Extrusions for Grasping Household Objects", ICRA 2015, §IV and §V-B. The paper
-// leaves the planner's details open; ours are stated here and in docs/CONVENTIONS.md §11.
+// leaves the planner's details open; ours are stated here and in docs/CONVENTIONS.md §12.
 #pragma once
 
 #include <array>
@@ -206,7 +206,7 @@ struct GraspFamily {
   double alpha_max = 0.0;
 };
 
-/// Parameters of the planner; defaults are the project's (docs/CONVENTIONS.md §11).
+/// Parameters of the planner; defaults are the project's (docs/CONVENTIONS.md §12).
 struct PlannerOptions {
   GripperGeometry gripper;
   CheckOptions check;

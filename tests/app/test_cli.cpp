@@ -3,6 +3,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -269,4 +271,72 @@ TEST(Cli, TableOneGivesFiftyRowsAndMirroringCompletesBetter) {
   // Mirroring adds the hidden side, so the ground truth is covered better (the paper's Fig. 2).
   EXPECT_LT(completeness[0] / n[0], completeness[1] / n[1]);
   EXPECT_TRUE(fs::exists(d / "table1.md"));
+}
+
+TEST(Cli, TableTwoGivesEveryRowAndExtrusionsFarMoreGrasps) {
+  // benchmarks/table2.yaml as users run it: 4 objects × 3 locations × 2 methods × 20 executions.
+  const fs::path d = scratch("table2");
+  const BenchRun r = bench("run --config benchmarks/table2.yaml --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Json doc = Json::parse_file(d / "results.json");
+  const auto& records = doc.find("records")->as_array();
+  EXPECT_EQ(records.size(), 480u);
+  std::size_t ok = 0;
+  std::vector<double> grasps[2];
+  for (const Json& rec : records) {
+    if (rec.find("status")->as_string() != "ok") continue;
+    ++ok;
+    // success is 0 or 1, with a failure reason exactly when 0.
+    const double success = rec.find("success")->as_number();
+    EXPECT_TRUE(success == 0.0 || success == 1.0);
+    EXPECT_EQ(success == 0.0, !rec.find("failure")->as_string().empty());
+    if (rec.find("execution")->as_number() == 0)
+      grasps[rec.find("method")->as_string() == "extrusion" ? 0 : 1].push_back(rec.find("grasps")->as_number());
+  }
+  EXPECT_GE(ok, 432u);  // at least 90 % of the rows
+  // Families multiply every valid grasp by the steps about / along the axis (paper §IV, Table II).
+  ASSERT_FALSE(grasps[0].empty());
+  ASSERT_FALSE(grasps[1].empty());
+  std::sort(grasps[0].begin(), grasps[0].end());
+  std::sort(grasps[1].begin(), grasps[1].end());
+  EXPECT_GT(grasps[0][grasps[0].size() / 2], 10 * std::max(1.0, grasps[1][grasps[1].size() / 2]));
+  const std::string md = read(d / "table2.md");
+  EXPECT_NE(md.find("Table II"), std::string::npos);
+  EXPECT_NE(md.find("(paper)"), std::string::npos);
+}
+
+TEST(Cli, GraspAMeshFromAFile) {
+  // A solid cylinder of 5 cm diameter and 12 cm height in millimetres: grasps across its
+  // diameter, none wider than the 7 cm aperture.
+  const fs::path d = scratch("grasp");
+  std::string obj;
+  const int n = 72;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    obj += "v " + std::to_string(25 * std::cos(a)) + " " + std::to_string(25 * std::sin(a)) + " 0\n";
+    obj += "v " + std::to_string(25 * std::cos(a)) + " " + std::to_string(25 * std::sin(a)) + " 120\n";
+  }
+  obj += "v 0 0 0\nv 0 0 120\n";
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const int b0 = 2 * i + 1, t0 = 2 * i + 2, b1 = 2 * j + 1, t1 = 2 * j + 2;
+    obj += "f " + std::to_string(b0) + " " + std::to_string(b1) + " " + std::to_string(t1) + "\n";
+    obj += "f " + std::to_string(b0) + " " + std::to_string(t1) + " " + std::to_string(t0) + "\n";
+    obj += "f " + std::to_string(2 * n + 1) + " " + std::to_string(b1) + " " + std::to_string(b0) + "\n";
+    obj += "f " + std::to_string(2 * n + 2) + " " + std::to_string(t0) + " " + std::to_string(t1) + "\n";
+  }
+  const fs::path mesh = write(d / "cylinder.obj", obj);
+  const BenchRun r = bench("grasp --mesh " + mesh.string() + " --units mm --location C3 --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Json doc = Json::parse_file(d / "grasps.json");
+  const auto& grasps = doc.find("grasps")->as_array();
+  ASSERT_FALSE(grasps.empty());
+  EXPECT_EQ(double(grasps.size()), doc.find("grasps_count")->as_number());
+  for (const Json& g : grasps) EXPECT_LE(g.find("width_m")->as_number(), 0.0505);
+  ASSERT_NE(doc.find("best"), nullptr);
+  EXPECT_GE(doc.find("best")->find("manipulability_final")->as_number(),
+            doc.find("best")->find("manipulability_initial")->as_number());
+  // Bad input: an unknown family is exit 2.
+  const BenchRun bad = bench("grasp --mesh " + mesh.string() + " --family spiral --out " + d.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
 }

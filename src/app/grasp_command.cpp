@@ -1,0 +1,116 @@
+// `bench grasp`: grasps for a given mesh, standing at a table location, as JSON. The mesh is
+// imported and normalized like any dataset mesh (docs/CONVENTIONS.md §6), placed at the location,
+// and planned on as if it were a completion: with a rotational or linear family about a given
+// axis, or without one. With the arm, each grasp is IK-filtered and the eq. 4 search runs from a
+// random feasible start.
+#include <spdlog/spdlog.h>
+
+#include <fmt/format.h>
+
+#include "app/app.hpp"
+#include "app/exit_codes.hpp"
+#include "grasp/grasp.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+using results::Json;
+
+Json vec_json(const Vec3& v) { return Json(Json::Array{v.x(), v.y(), v.z()}); }
+
+Json grasp_json(const grasp::Grasp& g) {
+  Json j = Json::object();
+  j["centre_m"] = vec_json(g.centre);
+  j["approach"] = vec_json(g.approach);
+  j["closing"] = vec_json(g.closing);
+  j["width_m"] = g.width;
+  j["opening_m"] = g.opening;
+  j["contacts_m"] = Json(Json::Array{vec_json(g.contacts[0]), vec_json(g.contacts[1])});
+  j["normals"] = Json(Json::Array{vec_json(g.normals[0]), vec_json(g.normals[1])});
+  j["phi_rad"] = g.phi;
+  j["alpha_m"] = g.alpha;
+  j["family"] = g.family;
+  return j;
+}
+
+}  // namespace
+
+int grasp_command(const GraspOptions& options) {
+  return run_verb([&] {
+    if (options.family != "rotational" && options.family != "linear" && options.family != "none")
+      throw InputError("--family '" + options.family + "' is not one of rotational, linear, none");
+    if (options.axis_direction.norm() < 1e-9) throw InputError("--axis-direction must not be the zero vector");
+    const TableLocation location = table_location(options.location);
+    io::MeshImportOptions import;
+    import.units = io::parse_length_unit(options.units);
+    const io::NormalizedMesh loaded = io::load_mesh(options.mesh, import);
+    for (const auto& w : loaded.warnings) spdlog::warn("{}: {}", options.mesh.string(), w);
+    Pose world_T_object = Pose::Identity();
+    world_T_object.linear() = Eigen::AngleAxisd(location.yaw, Vec3::UnitZ()).toRotationMatrix();
+    world_T_object.translation() = Vec3(location.xy.x(), location.xy.y(), 0.0);
+    const Mesh mesh = transformed(loaded.mesh, world_T_object);
+
+    grasp::GraspFamily family;
+    family.kind = options.family == "rotational" ? grasp::GraspFamily::Kind::rotational
+                  : options.family == "linear"   ? grasp::GraspFamily::Kind::linear
+                                                 : grasp::GraspFamily::Kind::none;
+    family.axis.point = world_T_object * options.axis_point;
+    family.axis.direction = (world_T_object.linear() * options.axis_direction).normalized();
+    family.alpha_min = std::numeric_limits<double>::infinity();
+    family.alpha_max = -std::numeric_limits<double>::infinity();
+    for (const Vec3& v : mesh.vertices) {
+      const double a = (v - family.axis.point).dot(family.axis.direction);
+      family.alpha_min = std::min(family.alpha_min, a);
+      family.alpha_max = std::max(family.alpha_max, a);
+    }
+    grasp::PlannerOptions planner_options;
+    planner_options.gripper.opening_margin = options.opening_margin;
+    const grasp::ArmReach arm;
+    const grasp::GraspPlanner planner(mesh, grasp::Obstacles{}, planner_options, options.arm ? &arm : nullptr);
+    RandomStream rng(StreamKey{options.seed, "grasp", options.mesh.filename().string(), options.location, 0, "grasp"});
+    const grasp::GraspPlan plan = planner.plan(family, rng);
+
+    Json out = Json::object();
+    out["mesh"] = options.mesh.string();
+    out["location"] = options.location;
+    out["family"] = options.family;
+    out["axis_point_m"] = vec_json(family.axis.point);
+    out["axis_direction"] = vec_json(family.axis.direction);
+    out["arm"] = options.arm;
+    out["candidates"] = plan.candidates;
+    out["seeds"] = plan.seeds.size();
+    out["grasps_count"] = plan.grasps.size();
+    Json rejected = Json::object();
+    for (std::size_t v = 1; v < plan.rejected.size(); ++v) rejected[grasp::to_string(grasp::Verdict(v))] = plan.rejected[v];
+    out["rejected"] = rejected;
+    out["plan_ms"] = plan.plan_ms;
+    if (options.arm) {
+      const grasp::SearchOptions search;
+      if (const auto start = grasp::random_start(plan, arm, search, rng)) {
+        const grasp::SearchResult r = grasp::optimize_manipulability(
+            planner, family, plan.seeds.at(std::size_t(start->grasp.family)), start->grasp, start->solution, search);
+        Json best = grasp_json(r.grasp);
+        best["arm_angle_rad"] = r.solution.psi;
+        best["ik_branch"] = r.solution.branch;
+        Json q = Json::array();
+        for (int i = 0; i < 7; ++i) q.push_back(r.solution.q[i]);
+        best["joints_rad"] = q;
+        best["manipulability_initial"] = r.manipulability_initial;
+        best["manipulability_final"] = r.manipulability_final;
+        best["search_moves"] = r.moves;
+        out["best"] = best;
+      }
+    }
+    Json grasps = Json::array();
+    for (const auto& g : plan.grasps) grasps.push_back(grasp_json(g));
+    out["grasps"] = grasps;
+    out["revision"] = build_info().revision;
+    fs::create_directories(options.out);
+    write_file_atomic((options.out / "grasps.json").string(), out.dump() + "\n");
+    spdlog::info("{} grasps ({} candidates, {} seeds) in {:.0f} ms; wrote {}/grasps.json", plan.grasps.size(),
+                 plan.candidates, plan.seeds.size(), plan.plan_ms, options.out.string());
+    return int(ExitCode::kOk);
+  });
+}
+
+}  // namespace symgrasp::app
