@@ -48,6 +48,7 @@ struct AccuracySettings {
   std::size_t poisson_max_points = 20000;
   bool density_figures = true;
   std::size_t eval_samples = 20000;
+  bool table_prior = true;
 };
 
 /// The observed cloud and where it is, for one trial: a cut (object frame) or a perceived frame.
@@ -55,6 +56,7 @@ struct Observation {
   Cloud cloud;        // with normals
   Mesh truth;         // ground-truth mesh in the cloud's frame
   std::optional<Line> true_axis;  // in the cloud's frame; unknown for scanned meshes
+  Plane table{Vec3::UnitZ(), 0.0};  // the supporting plane: z = 0 of the object frame for a cut, else as perceived
   double mid_height;  // along the true axis, for the axis offset
 };
 
@@ -81,6 +83,7 @@ Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const Tri
   const View* best = object_view(seen, frame.clean.object_id, 1);  // Scene::objects[0]
   if (!best) throw std::runtime_error("perception found no cluster on the object");
   o.cloud = best->cloud;
+  o.table = best->table;
   const Pose& T = scene.objects[0].world_T_object;
   o.truth = transformed(target.mesh.mesh, T);
   if (truth.axis) o.true_axis = Line{T * truth.axis->point, T.linear() * truth.axis->direction};
@@ -161,6 +164,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   const bool figure = s.density_figures && t.trial == 0 && variant == &s.variants.front();
   completion::RotationalOptions rotational_options = variant->rotational;
   rotational_options.record_trace = figure;
+  if (s.table_prior) rotational_options.table = o.table;
   Stopwatch analysis;
   const completion::ExtrusionChoice choice = completion::choose_extrusion(o.cloud, rotational_options, s.linear, s.choice, rng);
   r.set("analysis_ms", analysis.elapsed_ms());
@@ -281,6 +285,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
                                 "of the first trial of each object and view (the paper's Fig. 4)");
   s.poisson_max_points = std::size_t(a.integer("poisson_max_points", 20000,
       "Poisson meshes a completed cloud thinned to at most this many points (0: all)", 0, 100000000));
+  s.table_prior = a.boolean("table_prior", true, "objects stand on the table: a rotational profile's walls "
+                            "continue down to it (z = 0 of a cut's object frame, the perceived table of a frame)");
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
   read_extrusion(config, s.rotational, s.choice);
   const completion::RotationalOptions& ro = s.rotational;

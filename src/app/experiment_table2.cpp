@@ -106,7 +106,9 @@ Completed complete_view(const View& view, const Table2Settings& s, const std::st
   }
   completion::LinearOptions linear = s.linear;
   linear.table = view.table;
-  const completion::ExtrusionChoice choice = completion::choose_extrusion(view.cloud, s.rotational, linear, s.choice, rng);
+  completion::RotationalOptions rotational = s.rotational;
+  rotational.table = view.table;  // objects stand on the table (RotationalOptions::table)
+  const completion::ExtrusionChoice choice = completion::choose_extrusion(view.cloud, rotational, linear, s.choice, rng);
   c.kind = choice.kind;
   if (choice.kind == "none")
     throw std::runtime_error(fmt::format("no extrusion explains the cloud (rotational {:.2f}, linear {:.2f} of the normals)",

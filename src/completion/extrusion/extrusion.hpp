@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -166,6 +167,14 @@ struct RotationalOptions {
   /// Record the best axis after every energy evaluation in RotationalFit::trace (the paper's
   /// Fig. 4 shows the density grid at iterations 1, 10 and 50).
   bool record_trace = false;
+  /// The supporting plane (unit normal up), when known: an object standing on it with its axis
+  /// within `table_axis_max_deg` of the normal has its outer wall continued straight down from
+  /// the lowest observed height to the table at the lowest observed radius (and a through hole's
+  /// inner wall with it), and the profile closed along the table; the completed cloud gets the
+  /// continued wall and the base. A view from above rarely sees an object's lower part or base,
+  /// but the table says where it ends (as the linear extrusion's `table` does). Default: unknown.
+  std::optional<Plane> table;
+  double table_axis_max_deg = 20.0;
 };
 
 /// Result of `fit_rotational`. (r, h) coordinates: r = distance to `axis`, h = position along

@@ -61,6 +61,9 @@ Line pca_line(const std::vector<Vec3>& pts) {
   return l;
 }
 
+// Centre height of profile bin b of width `bin` starting at h0.
+double hc_of_bin(double h0, double bin, int b) { return h0 + (b + 0.5) * bin; }
+
 double median_of(std::vector<double> v) {
   const std::size_t m = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + m, v.end());
@@ -372,6 +375,18 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
     h_hi = std::max(h_hi, h);
   }
 
+  // An object standing on the table ends there: the bins reach down to it (see RotationalOptions::table).
+  double h_table = std::numeric_limits<double>::quiet_NaN();
+  if (opt.table) {
+    const Plane& t = *opt.table;
+    const double c = t.normal.normalized().dot(d);
+    if (std::abs(c) >= std::cos(opt.table_axis_max_deg * kPi / 180.0)) {
+      const double ht = -t.signed_distance(axis.point) / c;  // axis ∩ table, along d
+      if (c > 0 && ht < h_lo - opt.profile_bin) h_table = ht;
+    }
+  }
+  if (!std::isnan(h_table)) h_lo = h_table;
+
   // Profile curve: per height bin the outer radius (median of outward-facing wall points, else
   // the 95th percentile of cap points) and, where inward-facing wall points were seen, the inner
   // radius (median). Gaps are interpolated; the curve is closed along the axis or the inner wall.
@@ -417,6 +432,27 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   const bool hollow = inner_bins >= std::max(3, outer_bins / 10) && inner_points >= 10;
   std::pair<int, int> i_range{-1, -1};
   if (hollow) i_range = fill(r_in);
+  // Continue the walls down to the table: the outer wall at its lowest observed radius, and an
+  // inner wall that reaches the lowest observed outer height (a through hole) with it.
+  std::vector<RH> continued;  // synthetic (r, h) samples of the continued wall and the base
+  if (!std::isnan(h_table) && o_first > 0) {
+    const int tol = std::max(1, static_cast<int>(std::ceil(0.004 / bin - 1e-9)));
+    const bool through = hollow && i_range.first >= 0 && i_range.first <= o_first + tol;
+    const double r0 = r_out[o_first];
+    const double ri = through ? r_in[i_range.first] : 0.0;
+    for (int b = 0; b < o_first; ++b) {
+      r_out[b] = r0;
+      continued.push_back({r0, hc_of_bin(h_lo, bin, b), 1.0, 0.0});
+      if (through) {
+        r_in[b] = ri;
+        continued.push_back({ri, hc_of_bin(h_lo, bin, b), -1.0, 0.0});
+      }
+    }
+    if (through) i_range.first = 0;
+    o_first = 0;
+    const double cell = opt.revolve_cell > 0 ? opt.revolve_cell : bin;
+    for (double r = ri + 0.5 * cell; r < r0; r += cell) continued.push_back({r, h_lo, 0.0, -1.0});
+  }
   auto hc_of = [&](int b) { return h_lo + (b + 0.5) * bin; };
   std::vector<Vec2>& prof = fit.profile;
   if (o_first >= 0) {
@@ -472,6 +508,7 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   } else {
     rev = obs;
   }
+  rev.insert(rev.end(), continued.begin(), continued.end());
   const int S = opt.revolve_segments;
   fit.completed.points.reserve(rev.size() * S);
   fit.completed.normals.reserve(rev.size() * S);
