@@ -273,6 +273,45 @@ TEST(FitRotational, ProfileKeepsInnerWallsWhereSeen) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// A known table: a can and a roll seen only above half their height continue down to the table.
+// Without the table the profile ends where the points end; with it, the profile's area and the
+// completed cloud's reach match the whole object.
+TEST(FitRotational, WallsContinueDownToAKnownTable) {
+  for (const std::string name : {"soup_can", "toilet_paper_roll"}) {
+    const Mesh mesh = io::build_procedural_mesh(household(name));
+    const double H = height_of(mesh);
+    RandomStream srng = stream(name, 0, "samples");
+    const Cloud all = eval::sample_surface(mesh, 20000, srng);
+    const Vec3 view(0.3, 0.0, 0.8);
+    Cloud seen;  // facing the viewpoint and above half the height
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.points[i].z() > 0.5 * H && all.normals[i].dot(view - all.points[i]) > 0) {
+        seen.points.push_back(all.points[i]);
+        seen.normals.push_back(all.normals[i]);
+      }
+    RotationalOptions with_table;
+    with_table.table = Plane{Vec3::UnitZ(), 0.0};
+    RandomStream r1 = stream(name, 0, "ransac"), r2 = stream(name, 0, "ransac");
+    const RotationalFit plain = fit_rotational(seen, {}, r1);
+    const RotationalFit tabled = fit_rotational(seen, with_table, r2);
+    ASSERT_TRUE(plain.found && tabled.found) << name;
+    const double true_area = polygon_area(household(name).truth.profile);
+    std::printf("%s: profile area without table %.2f cm², with %.2f cm², true %.2f cm²\n", name.c_str(),
+                polygon_area(plain.profile) * 1e4, polygon_area(tabled.profile) * 1e4, true_area * 1e4);
+    EXPECT_LT(polygon_area(plain.profile), 0.6 * true_area) << name;
+    EXPECT_NEAR(polygon_area(tabled.profile), true_area, 0.1 * true_area) << name;
+    EXPECT_EQ(tabled.hollow, household(name).truth.hollow) << name;
+    // The completed cloud reaches the table and covers the lower half.
+    double z_min = 1.0;
+    for (const Vec3& p : tabled.completed.points) z_min = std::min(z_min, p.z());
+    EXPECT_NEAR(z_min, 0.0, 0.003) << name;
+    const eval::MeshDistance md(mesh);
+    const eval::DistanceStats s = eval::distance_stats(md.distances(tabled.completed.points));
+    EXPECT_LE(s.mean, 0.002) << name;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 TEST(FitRotational, SameStreamKeySameResult) {
   const Mesh mesh = io::build_procedural_mesh(household("jam_jar"));
   RandomStream cut_rng = stream("jam_jar", 7, "cut");
