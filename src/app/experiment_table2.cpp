@@ -118,6 +118,7 @@ Completed complete_view(const View& view, const Table2Settings& s, const std::st
     c.mesh = completion::lathe_mesh(f.axis, f.profile, s.lathe_segments);
     c.hollow = f.hollow;
 
+
     c.family.kind = grasp::GraspFamily::Kind::rotational;
     c.family.axis = Line{f.axis.point, f.axis.direction.normalized()};
     c.family.alpha_min = std::numeric_limits<double>::infinity();
@@ -187,6 +188,9 @@ std::vector<TrialRecord> table2_cell(const ExperimentContext& ctx, const Table2S
   base.set("completed_y_mm", extent.y() * 1e3);
   base.set("completed_z_mm", extent.z() * 1e3);
   base.set("hollow", completed.hollow);
+  // The completion as planned on, for figures and for a look at what the planner saw.
+  io::write_mesh_ply(completed.mesh, ctx.out_dir() / "completions" /
+                                         fmt::format("{}_{}_{}_t{}.ply", target.spec.name, t.location, method, t.trial));
 
   // Planning sees the perceived table and the perceived clutter; execution the truth.
   grasp::Obstacles planned_obstacles;

@@ -144,52 +144,68 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
   const auto geometric = [&](Grasp& g) {
     return check_grasp(g, object_, seed_obstacles, o.gripper, o.check, &centre_of_mass_);
   };
+  // Approaches: the inward normal, and straight down a family's axis at upward-facing sites (a
+  // bevelled rim or a rounded shoulder is gripped from above, not along its tilted normal).
+  const double down_cos = std::cos(60.0 * M_PI / 180.0);
   for (const Site& s : slice) {
-    const Vec3 a = -s.normal;
-    const Vec3 e1 = perpendicular(a, Vec3::UnitZ()), e2 = a.cross(e1);
-    // The middle of the material under the site: its first exit along the approach, halved.
-    std::vector<double> depths = o.depths;
-    for (const LineCrossing& c : object_.crossings(s.point, a, 1e-6, object_.bounds().extents().norm()))
-      if (c.normal.dot(a) > 0.0) {
-        depths.push_back(0.5 * c.t);
-        break;
+    std::vector<Vec3> approaches{-s.normal};
+    if ((rotational || linear) && s.normal.dot(frame.u) > down_cos && s.normal.dot(frame.u) < 0.999)
+      approaches.push_back(-frame.u);
+    for (const Vec3& a : approaches) {
+      // Closing directions start from the shape's own: radial about a rotational axis (a wall's
+      // rim needs a radial closing within the friction cone's 26.6°), along a linear one, else up.
+      Vec3 hint = Vec3::UnitZ();
+      if (rotational) {
+        const Vec3 radial = s.point - frame.o - (s.point - frame.o).dot(frame.u) * frame.u;
+        if (radial.norm() > 1e-4) hint = radial.normalized();
+      } else if (linear) {
+        hint = frame.u;
       }
-    for (int k = 0; k < o.closing_directions; ++k) {
-      const double angle = M_PI * k / o.closing_directions;
-      for (double depth : depths) {
-        Grasp g;
-        g.approach = a;
-        g.closing = std::cos(angle) * e1 + std::sin(angle) * e2;
-        g.centre = s.point + depth * a;
-        ++plan.candidates;
-        Verdict v = geometric(g);
-        if (v == Verdict::ok && (rotational || linear)) {
-          // Move to the family's reference member and check it there.
-          double phi = 0.0, alpha = 0.0;
-          if (rotational) {
-            const Vec3 radial = g.centre - frame.o;
-            const double r = frame.radius_of(g.centre);
-            const Vec3 dir = r > 0.005 ? radial : (std::abs(g.approach.dot(frame.u)) < 0.99 ? g.approach : g.closing);
-            phi = frame.phi_of(dir);
-          } else if (std::abs(g.approach.dot(frame.u)) < cap_cos) {
-            alpha = (g.centre - frame.o).dot(frame.u) - alpha_mid;
-          }
-          if (phi != 0.0 || alpha != 0.0) {
-            g = transform_grasp(g, frame, -phi, -alpha);
-            v = geometric(g);
-          }
-        } else if (v == Verdict::ok && arm_ && !arm_->reachable(g)) {
-          v = Verdict::no_ik;
+      const Vec3 e1 = perpendicular(a, hint), e2 = a.cross(e1);
+      // The middle of the material under the site: its first exit along the approach, halved.
+      std::vector<double> depths = o.depths;
+      for (const LineCrossing& c : object_.crossings(s.point, a, 1e-6, object_.bounds().extents().norm()))
+        if (c.normal.dot(a) > 0.0) {
+          depths.push_back(0.5 * c.t);
+          break;
         }
-        if (v != Verdict::ok) {
-          ++plan.rejected[std::size_t(v)];
-          continue;
+      for (int k = 0; k < o.closing_directions; ++k) {
+        const double angle = M_PI * k / o.closing_directions;
+        for (double depth : depths) {
+          Grasp g;
+          g.approach = a;
+          g.closing = std::cos(angle) * e1 + std::sin(angle) * e2;
+          g.centre = s.point + depth * a;
+          ++plan.candidates;
+          Verdict v = geometric(g);
+          if (v == Verdict::ok && (rotational || linear)) {
+            // Move to the family's reference member and check it there.
+            double phi = 0.0, alpha = 0.0;
+            if (rotational) {
+              const Vec3 radial = g.centre - frame.o;
+              const double r = frame.radius_of(g.centre);
+              const Vec3 dir = r > 0.005 ? radial : (std::abs(g.approach.dot(frame.u)) < 0.99 ? g.approach : g.closing);
+              phi = frame.phi_of(dir);
+            } else if (std::abs(g.approach.dot(frame.u)) < cap_cos) {
+              alpha = (g.centre - frame.o).dot(frame.u) - alpha_mid;
+            }
+            if (phi != 0.0 || alpha != 0.0) {
+              g = transform_grasp(g, frame, -phi, -alpha);
+              v = geometric(g);
+            }
+          } else if (v == Verdict::ok && arm_ && !arm_->reachable(g)) {
+            v = Verdict::no_ik;
+          }
+          if (v != Verdict::ok) {
+            ++plan.rejected[std::size_t(v)];
+            continue;
+          }
+          bool duplicate = false;
+          for (const Grasp& other : plan.seeds) duplicate = duplicate || same_grasp(g, other, o);
+          if (duplicate) continue;
+          g.family = int(plan.seeds.size());
+          plan.seeds.push_back(g);
         }
-        bool duplicate = false;
-        for (const Grasp& other : plan.seeds) duplicate = duplicate || same_grasp(g, other, o);
-        if (duplicate) continue;
-        g.family = int(plan.seeds.size());
-        plan.seeds.push_back(g);
       }
     }
   }
