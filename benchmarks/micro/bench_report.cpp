@@ -1,6 +1,8 @@
 // Micro-benchmarks of symgrasp::report on OSMesa/llvmpipe: one 1024 × 768 figure (a ~50k-triangle
 // mesh, 5k points, a table and gripper-like boxes, then read()), with and without 4× MSAA;
-// read() + write_png of that figure; and creating a Renderer (context + shader compilation).
+// read() + write_png of that figure; creating a Renderer (context + shader compilation); and the
+// OpenCV charts at their default 1024 × 576: a grouped bar chart (14 groups × 3 series with
+// error bars and labels) and a box plot (14 groups × 2 series of 50 samples, reference line).
 // Wall-clock time (UseRealTime): llvmpipe rasterises on its own threads.
 // BUILD-NOTES pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
 // between runs on the same machine only.
@@ -11,8 +13,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace {
@@ -110,6 +114,68 @@ void BM_CreateRenderer(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CreateRenderer)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// A Table II-like chart: 14 object × location groups, ours/plain/paper, Wilson-like intervals
+/// and grasp-count labels on the first two series.
+report::BarChart success_chart() {
+  report::BarChart c;
+  c.title = "Grasp success per object and location";
+  c.y_label = "success rate (%)";
+  c.series = {"ours symmetry", "ours plain", "paper symmetry"};
+  c.values.resize(3);
+  c.intervals.resize(3);
+  c.labels.resize(3);
+  for (int g = 0; g < 14; ++g) {
+    c.groups.push_back("object_" + std::to_string(g) + " C3");
+    for (int i = 0; i < 3; ++i) {
+      const double v = 50.0 + 40.0 * std::sin(1.3 * i + g);
+      c.values[i].push_back(v);
+      c.intervals[i].push_back(i < 2 ? report::Interval{v - 12.0, std::min(100.0, v + 10.0)} : report::Interval{});
+      c.labels[i].push_back(i < 2 ? std::to_string(int(v / 5.0)) + "/20" : "");
+    }
+  }
+  c.y_min = 0.0;
+  c.y_max = 100.0;
+  return c;
+}
+
+/// Errors in mm: 14 objects × 2 methods × 50 samples, and the paper's 2 mm.
+report::BoxPlot error_plot() {
+  StreamKey key;
+  key.seed = 2015;
+  key.experiment = "bench_report";
+  key.stage = "box";
+  RandomStream rng(key);
+  report::BoxPlot b;
+  b.title = "Completion error per object";
+  b.y_label = "error (mm)";
+  b.series = {"symmetry", "plain"};
+  b.values.resize(2);
+  for (int g = 0; g < 14; ++g) {
+    b.groups.push_back("object_" + std::to_string(g));
+    for (int i = 0; i < 2; ++i) {
+      std::vector<double> v;
+      for (int k = 0; k < 50; ++k) v.push_back(std::abs(1.0 + 0.5 * i + 0.6 * rng.gaussian()));
+      b.values[i].push_back(v);
+    }
+  }
+  b.references = {{2.0, "paper: 2 mm"}};
+  return b;
+}
+
+void BM_BarChart1024x576(benchmark::State& state) {
+  const report::BarChart chart = success_chart();
+  for (auto _ : state) benchmark::DoNotOptimize(report::bar_chart(chart));
+  state.counters["bars"] = 14 * 3;
+}
+BENCHMARK(BM_BarChart1024x576)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_BoxPlot1024x576(benchmark::State& state) {
+  const report::BoxPlot plot = error_plot();
+  for (auto _ : state) benchmark::DoNotOptimize(report::box_plot(plot));
+  state.counters["boxes"] = 14 * 2;
+}
+BENCHMARK(BM_BoxPlot1024x576)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
