@@ -8,12 +8,14 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/core.hpp"
 #include "io/io.hpp"
+#include "report/report.hpp"
 #include "results/results.hpp"
 
 namespace symgrasp::app {
@@ -27,6 +29,7 @@ struct RunOptions {
   std::optional<int> threads;           ///< default config `threads`, 0 = all cores
   std::optional<std::uint64_t> seed;    ///< default config `seed`
   std::optional<fs::path> meshes;       ///< YCB folder, overrides config and $SYMGRASP_MESHES
+  bool report = true;                   ///< figures/ and index.html (`--report off` skips rendering)
 };
 
 class ObjectResolver;
@@ -80,6 +83,25 @@ class ExperimentContext {
   /// Writes `content` to out_dir()/`file` atomically and remembers it for the run's listing.
   void write_output(const std::string& file, const std::string& content);
   const std::vector<std::string>& outputs() const { return outputs_; }
+  /// Remembers a file written by other means for the run's listing.
+  void note_output(const std::string& file) { outputs_.push_back(file); }
+
+  // The run's page (index.html, docs/RESULTS.md): sections in order of first use. Thread-safe.
+  /// Whether figures are rendered (`bench run --report off` skips them and the page).
+  bool report() const { return report_; }
+  void set_report(bool on) { report_ = on; }
+  void add_paragraph(const std::string& section, const std::string& text);
+  /// A table, as the same header and rows the Markdown table is built from.
+  void add_table(const std::string& section, const std::string& caption, const std::vector<std::string>& header,
+                 const std::vector<std::vector<std::string>>& rows);
+  /// Writes `image` to figures/`file` with its thumbnail and adds it to `section`; a section's
+  /// figures appear sorted by file name (the same page whatever the threads). No-op without report().
+  void add_figure(const std::string& section, const Image<report::Rgb>& image, const std::string& file,
+                  const std::string& caption);
+  /// Adds a PNG already written to figures/`file` (its thumbnail is written here). No-op without report().
+  void add_figure_file(const std::string& section, const std::string& file, const std::string& caption);
+  /// The page's sections so far (figures sorted).
+  std::vector<report::Section> page_sections() const;
 
  private:
   io::ConfigSection config_;
@@ -88,6 +110,10 @@ class ExperimentContext {
   std::uint64_t seed_;
   int threads_;
   std::vector<std::string> outputs_;
+  bool report_ = true;
+  mutable std::mutex page_mutex_;
+  std::vector<report::Section> sections_;
+  report::Section& section(const std::string& heading);
 };
 
 /// An experiment: reads its own config keys (before trials start), runs, fills records,

@@ -3,6 +3,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+
 #include "app/app.hpp"
 
 namespace symgrasp::app {
@@ -54,6 +56,50 @@ void ExperimentContext::run_trials(const std::vector<TrialSpec>& trials,
     tbb::parallel_for(std::size_t(0), trials.size(), one, tbb::simple_partitioner());
   });
   records.insert(records.end(), std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
+}
+
+report::Section& ExperimentContext::section(const std::string& heading) {
+  for (auto& s : sections_)
+    if (s.heading == heading) return s;
+  sections_.push_back({});
+  sections_.back().heading = heading;
+  return sections_.back();
+}
+
+void ExperimentContext::add_paragraph(const std::string& heading, const std::string& text) {
+  std::lock_guard<std::mutex> lock(page_mutex_);
+  section(heading).paragraphs.push_back(text);
+}
+
+void ExperimentContext::add_table(const std::string& heading, const std::string& caption,
+                                  const std::vector<std::string>& header,
+                                  const std::vector<std::vector<std::string>>& rows) {
+  std::lock_guard<std::mutex> lock(page_mutex_);
+  section(heading).tables.push_back({caption, header, rows});
+}
+
+void ExperimentContext::add_figure(const std::string& heading, const Image<report::Rgb>& image,
+                                   const std::string& file, const std::string& caption) {
+  if (!report_) return;
+  const report::Figure f = report::write_figure(image, out_dir_, "figures/" + file, caption);
+  std::lock_guard<std::mutex> lock(page_mutex_);
+  section(heading).figures.push_back(f);
+}
+
+void ExperimentContext::add_figure_file(const std::string& heading, const std::string& file, const std::string& caption) {
+  if (!report_) return;
+  const auto figures = report::write_thumbnails(out_dir_, {report::FigureFile{"figures/" + file, caption}});
+  std::lock_guard<std::mutex> lock(page_mutex_);
+  for (const auto& f : figures) section(heading).figures.push_back(f);
+}
+
+std::vector<report::Section> ExperimentContext::page_sections() const {
+  std::lock_guard<std::mutex> lock(page_mutex_);
+  std::vector<report::Section> out = sections_;
+  for (auto& s : out)
+    std::sort(s.figures.begin(), s.figures.end(),
+              [](const report::Figure& a, const report::Figure& b) { return a.image < b.image; });
+  return out;
 }
 
 void ExperimentContext::write_output(const std::string& file, const std::string& content) {

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "app/experiments.hpp"
+#include "app/figures.hpp"
 #include "app/completion_config.hpp"
 #include "app/sim_config.hpp"
 #include "completion/extrusion/extrusion.hpp"
@@ -184,9 +185,12 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
         completion::make_energy_grid(o.cloud.points, choice.rotational.initial_axis, rotational_options.grid_cells);
     for (std::size_t it : {std::size_t(1), std::size_t(10), std::size_t(50)}) {
       const Line& axis_at = trace[std::min(it, trace.size()) - 1];
-      io::write_density_png(completion::rotational_density(o.cloud.points, axis_at, grid),
-                            ctx.out_dir() / "figures" /
-                                fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.name, view, t.location, it));
+      const std::string file =
+          fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.name, view, t.location, it);
+      io::write_density_png(completion::rotational_density(o.cloud.points, axis_at, grid), ctx.out_dir() / "figures" / file);
+      ctx.add_figure_file("Fig. 4: density grids", file,
+                          fmt::format("{}, {} view: the (r, h) density grid at evaluation {}", ctx.objects[t.object].spec.name,
+                                      view, it));
     }
   }
   const bool rotational = choice.kind == "rotational";
@@ -201,6 +205,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
     if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
   }
   set_surface_metrics(r, eval::compare_to_mesh(choice.completed.points, o.truth, eval_rng, eo));
+  std::optional<Mesh> completed_mesh;
   if (variant->mesh != "none") {
     // A mesh that cannot be built (e.g. a self-intersecting profile for the lathe) leaves the
     // cloud's metrics standing: the row says why in `mesh_error`.
@@ -211,6 +216,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
                                   : completion::extrusion_mesh(choice.linear.world_T_profile, choice.linear.polygon,
                                                                choice.linear.w_min, choice.linear.w_max);
       r.set("mesh_ms", mesh_clock.elapsed_ms());
+      completed_mesh = m;
       RandomStream mesh_rng = ctx.stream(t, "eval-mesh");
       const eval::SurfaceMetrics mm = eval::compare_meshes(m, o.truth, mesh_rng, eo);
       r.set("mesh_accuracy_mm", mm.accuracy.mean * 1e3);
@@ -219,10 +225,29 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
       r.set("mesh_error", e.what());
     }
   }
+  if (t.trial == 0 && variant == &s.variants.front() && ctx.report()) {  // like the paper's Fig. 5: the completed mesh, with what was seen
+    SceneFigure f;
+    const Box3 box = bounding_box(o.truth.vertices);
+    f.focus = box.center();
+    f.radius = 0.5 * box.extents().maxCoeff() + 0.03;
+    f.width = 800;
+    f.height = 600;
+    f.direction = Vec3(0.3, 1.0, 0.7);
+    f.table = view == "kinect";
+    f.meshes.emplace_back(o.truth, colours::truth);
+    if (completed_mesh) f.meshes.emplace_back(*completed_mesh, colours::completion);
+    else f.points.emplace_back(choice.completed.points, colours::completion);
+    f.points.emplace_back(o.cloud.points, colours::observed);
+    ctx.add_figure("Figures", render_scene(f),
+                   fmt::format("accuracy_{}_{}_{}.png", ctx.objects[t.object].spec.name, view, t.location),
+                   fmt::format("{}, {} view{}: {} completion (orange) over the truth (green), observed points (blue)",
+                               ctx.objects[t.object].spec.name, view, view == "kinect" ? " at " + t.location : "",
+                               choice.kind));
+  }
   return r;
 }
 
-std::string markdown(const ExperimentContext& ctx, const AccuracySettings& s) {
+std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
   using results::format_number;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> groups;
@@ -257,10 +282,57 @@ std::string markdown(const ExperimentContext& ctx, const AccuracySettings& s) {
       "of analysis. Axis errors are medians; surface metrics means over the trials with status ok; seed {}, "
       "{} mesh.\n\n",
       ctx.name(), ctx.seed(), s.variants.size() == 1 ? s.variants[0].mesh : "per-variant");
-  md += results::markdown_table({"object", "view", "method", "ok", "axis (deg)", "axis (mm)", "accuracy (mm)",
+  {
+    const std::vector<std::string> header{"object", "view", "method", "ok", "axis (deg)", "axis (mm)", "accuracy (mm)",
                                  "completeness (mm)", "Chamfer-L1 (mm)", "F@5mm", "analysis (ms)", "mesh (ms)",
-                                 "paper"},
-                                rows);
+                                 "paper"};
+    md += results::markdown_table(header, rows);
+    ctx.add_table("Accuracy", "Per object and overall (accuracy.md).", header, rows);
+  }
+  if (ctx.report()) {
+    // Completeness per object and view, completion against the observed points alone.
+    for (const auto& view : s.views) {
+      report::BoxPlot plot;
+      plot.title = "Completeness (" + view + " views): true surface -> completion";
+      plot.y_label = "distance (mm)";
+      for (const auto& o : ctx.objects) plot.groups.push_back(o.spec.name);
+      for (const auto& method : s.methods) {
+        plot.series.push_back(method);
+        std::vector<std::vector<double>> per_object;
+        for (const auto& o : ctx.objects) {
+          std::vector<double> v;
+          for (const auto& r : ctx.records)
+            if (r.status == "ok" && r.text("view") == view && r.text("method") == method &&
+                r.text("object") == o.spec.full_name() && !std::isnan(r.number("completeness_mm")))
+              v.push_back(r.number("completeness_mm"));
+          per_object.push_back(v);
+        }
+        plot.values.push_back(per_object);
+      }
+      plot.width = 1400;
+      ctx.add_figure("Accuracy", report::box_plot(plot), "accuracy_completeness_" + view + ".png",
+                     "Completeness per object (" + view + " views), each method; boxes: quartiles, whiskers: 5th-95th "
+                     "percentiles.");
+      report::BoxPlot acc = plot;
+      acc.title = "Accuracy (" + view + " views): completed points -> true mesh (the paper's metric)";
+      acc.values.clear();
+      for (const auto& method : s.methods) {
+        std::vector<std::vector<double>> per_object;
+        for (const auto& o : ctx.objects) {
+          std::vector<double> v;
+          for (const auto& r : ctx.records)
+            if (r.status == "ok" && r.text("view") == view && r.text("method") == method &&
+                r.text("object") == o.spec.full_name() && !std::isnan(r.number("accuracy_mm")))
+              v.push_back(r.number("accuracy_mm"));
+          per_object.push_back(v);
+        }
+        acc.values.push_back(per_object);
+      }
+      acc.references = {{2.0, "paper: 2 mm"}};
+      ctx.add_figure("Accuracy", report::box_plot(acc), "accuracy_accuracy_" + view + ".png",
+                     "Accuracy per object (" + view + " views) with the paper's 2 mm.");
+    }
+  }
   return md;
 }
 

@@ -61,7 +61,7 @@ TrialRecord measure(const LoadedObject& o, int width_directions) {
   return r;
 }
 
-std::string markdown(const ExperimentContext& ctx) {
+std::string markdown(ExperimentContext& ctx) {
   std::vector<std::vector<std::string>> rows;
   using results::format_number;
   for (const auto& r : ctx.records) {
@@ -76,9 +76,13 @@ std::string markdown(const ExperimentContext& ctx) {
   std::string md = fmt::format("# Dataset: {}\n\nObjects loaded through assimp and normalized (z up, resting on z = 0, "
                                "centred in x-y), seed {}. Volume error: mesh after the file round trip against the "
                                "analytic solid (procedural objects only).\n\n", ctx.name(), ctx.seed());
-  md += results::markdown_table({"object", "category", "size x × y × z (mm)", "area (cm²)", "volume (ml)",
+  {
+    const std::vector<std::string> header{"object", "category", "size x × y × z (mm)", "area (cm²)", "volume (ml)",
                                  "analytic (ml)", "vol. err (%)", "watertight", "χ", "graspable (mm)",
-                                 "min width (mm)", "load (ms)", "status"}, rows);
+                                 "min width (mm)", "load (ms)", "status"};
+    md += results::markdown_table(header, rows);
+    ctx.add_table("Objects", "The dataset table (dataset.md).", header, rows);
+  }
   bool ycb = false;
   for (const auto& o : ctx.objects) ycb |= o.spec.dataset == "ycb";
   if (ycb)

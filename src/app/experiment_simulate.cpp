@@ -135,7 +135,7 @@ TrialRecord cut_trial(ExperimentContext& ctx, const SimulateSettings& s, const T
   return r;
 }
 
-std::string markdown(const ExperimentContext& ctx, const SimulateSettings& s) {
+std::string markdown(ExperimentContext& ctx, const SimulateSettings& s) {
   using results::format_number;
   std::vector<std::vector<std::string>> rows;
   for (const auto& r : ctx.records) {
@@ -149,9 +149,12 @@ std::string markdown(const ExperimentContext& ctx, const SimulateSettings& s) {
                                "minus the noiseless render on the object's pixels (kinect), or RMS distance of the "
                                "cut's points to the mesh (cut).\n\n",
                                ctx.name(), s.view, s.sensor.noise.model, ctx.seed());
-  md += results::markdown_table({"object", "location", "trial", "valid px", "object px", "object points",
-                                 "noise std (mm)", "model σ (mm)", "table tilt (deg)", "sim (ms)", "perception (ms)", "status"},
-                                rows);
+  {
+    const std::vector<std::string> header{"object", "location", "trial", "valid px", "object px", "object points",
+                                 "noise std (mm)", "model σ (mm)", "table tilt (deg)", "sim (ms)", "perception (ms)", "status"};
+    md += results::markdown_table(header, rows);
+    ctx.add_table("Simulated frames", "One row per trial (simulate.md).", header, rows);
+  }
   return md;
 }
 

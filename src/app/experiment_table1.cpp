@@ -3,11 +3,14 @@
 // includes the plane search, as in the paper) and from the observed cloud alone (`plain`).
 // Accuracy and completeness of the fitted shape against the ground-truth mesh are reported too.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <map>
+#include <mutex>
 
 #include "app/experiments.hpp"
+#include "app/figures.hpp"
 #include "app/completion_config.hpp"
 #include "app/sim_config.hpp"
 #include "completion/superquadric/superquadric.hpp"
@@ -52,7 +55,14 @@ struct Table1Settings {
   std::vector<std::string> paper_names;  // parallel to the config's objects (may be empty)
 };
 
-TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const TrialSpec& t) {
+/// Panels of the paper's Fig. 2 (the superquadric without and with mirroring), per object at the
+/// first location's first trial, composed side by side once both inputs ran.
+struct Fig2Panels {
+  std::mutex mutex;
+  std::map<std::string, std::map<std::string, Image<report::Rgb>>> panels;  // object -> input -> image
+};
+
+TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const TrialSpec& t, Fig2Panels& fig2) {
   const LoadedObject& target = ctx.objects[t.object];
   const TableLocation location = table_location(t.location);
   sim::Scene scene;
@@ -85,6 +95,7 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
 
   Stopwatch clock;
   std::vector<Vec3> input = view->cloud.points;
+  std::vector<Vec3> mirrored;
   double symmetry_ms = 0;
   if (t.variant == "symmetry") {
     const completion::SymmetryResult sym = completion::find_symmetry(*view, s.symmetry);
@@ -92,7 +103,7 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
     r.set("delta1_px", sym.delta1_px);
     r.set("delta2_mm", sym.delta2 * 1e3);
     r.set("symmetry_found", sym.found);
-    if (sym.found) input = sym.completed.points;
+    if (sym.found) input = sym.completed.points, mirrored = sym.mirrored.points;
   }
   const completion::SuperquadricFit fit = completion::fit_superquadric(input, sq);
   const double fit_ms = clock.elapsed_ms();
@@ -119,10 +130,25 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
     r.status = "failed";
     r.reason = "superquadric fit did not converge: " + fit.message;
   }
+  if (ctx.report() && t.trial == 0 && t.location == ctx.locations.front()) {
+    SceneFigure f;
+    const Box3 box = bounding_box(truth.vertices);
+    f.focus = box.center();
+    f.radius = 0.5 * box.extents().maxCoeff() + 0.03;
+    f.width = 800;
+    f.height = 600;
+    f.direction = Vec3(0.3, 1.0, 0.7);  // from the robot's left: the mirrored back half shows
+    f.meshes.emplace_back(completion::mesh_superquadric(fit.shape, 64), colours::completion);
+    f.meshes.emplace_back(truth, colours::truth);
+    f.points.emplace_back(view->cloud.points, colours::observed);
+    if (!mirrored.empty()) f.points.emplace_back(mirrored, colours::mirrored);
+    std::lock_guard<std::mutex> lock(fig2.mutex);
+    fig2.panels[target.spec.name][t.variant] = render_scene(f);
+  }
   return r;
 }
 
-std::string markdown(const ExperimentContext& ctx, const Table1Settings& s) {
+std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
   using results::format_number;
   const std::vector<std::string> placements{"P1", "P2", "P3", "P4", "P5"};
   std::vector<std::vector<std::string>> rows;
@@ -193,9 +219,47 @@ std::string markdown(const ExperimentContext& ctx, const Table1Settings& s) {
       "seed {}; {}.\n\n",
       ctx.name(), s.sensor.noise.model, ctx.seed(),
       ctx.threads() == 1 ? "one trial at a time" : fmt::format("{} threads: times are wall-clock while other trials run", ctx.threads()));
-  md += results::markdown_table({"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
-                                 "paper avg (s)", "accuracy (mm)", "completeness (mm)"},
-                                rows);
+  {
+    const std::vector<std::string> header{"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
+                                 "paper avg (s)", "accuracy (mm)", "completeness (mm)"};
+    md += results::markdown_table(header, rows);
+    ctx.add_table("Table I", "Fit times per placement and their average beside the paper's (table1.md).", header, rows);
+  }
+  if (ctx.report()) {
+    // Average fit time per object and input, ours beside the paper's.
+    report::BarChart chart;
+    chart.title = "Table I: superquadric fit time";
+    chart.y_label = "fit time (s)";
+    for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+      const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
+      chart.groups.push_back(paper.empty() ? ctx.objects[o].spec.name : paper);
+    }
+    for (const auto& input : s.inputs) {
+      std::vector<double> ours, theirs;
+      for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+        std::vector<results::TrialRecord> subset;
+        for (const auto& r : ctx.records)
+          if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("input") == input && r.status == "ok")
+            subset.push_back(r);
+        ours.push_back(results::summarize(subset, "", "fit_ms", "mean").value / 1000.0);
+        const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
+        const auto pr = paper_table1().find(paper);
+        double avg = std::nan("");
+        if (pr != paper_table1().end()) {
+          const auto& v = input == "symmetry" ? pr->second.symmetry : pr->second.plain;
+          avg = (v[0] + v[1] + v[2] + v[3] + v[4]) / 5.0;
+        }
+        theirs.push_back(avg);
+      }
+      chart.series.push_back("ours, " + input);
+      chart.values.push_back(ours);
+      chart.series.push_back("paper, " + input);
+      chart.values.push_back(theirs);
+    }
+    ctx.add_figure("Table I", report::bar_chart(chart), "table1_fit_time.png",
+                   "Average fit time per object (the symmetry input includes the plane search), ours and the paper's "
+                   "(mean of its five placements).");
+  }
   if (apple_footnote)
     md += "\n¹ The paper prints 0.05 s, although its five values (0.02, 0.13, 0.01, 0.06, 0.07) average 0.058 s; "
           "the paper's ratio is computed from the five values.\n";
@@ -219,7 +283,20 @@ std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& 
     if (!p.empty() && !paper_table1().count(p)) t.fail("paper", "'" + p + "' is not one of apple, milk, jam, raisins, creamer");
   s.eval_samples = std::size_t(t.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
   return [s](ExperimentContext& ctx) {
-    ctx.run_trials(ctx.all_trials(s.inputs), [&](const TrialSpec& trial) { return table1_trial(ctx, s, trial); });
+    Fig2Panels fig2;
+    ctx.run_trials(ctx.all_trials(s.inputs), [&](const TrialSpec& trial) { return table1_trial(ctx, s, trial, fig2); });
+    for (const auto& [object, by_input] : fig2.panels) {
+      std::vector<Image<report::Rgb>> panels;
+      std::vector<std::string> names;
+      for (const char* input : {"plain", "symmetry"})
+        if (by_input.count(input)) panels.push_back(by_input.at(input)), names.push_back(input);
+      ctx.add_figure("Figures", report::side_by_side(panels), fmt::format("table1_{}_{}.png", object, ctx.locations.front()),
+                     fmt::format("{} at {} (like the paper's Fig. 2): the superquadric (orange) over the truth (green) "
+                                 "fitted to the observed points (blue){}; panels: {}",
+                                 object, ctx.locations.front(),
+                                 by_input.count("symmetry") ? " and, right, with the mirrored points (magenta)" : "",
+                                 fmt::join(names, ", ")));
+    }
     using results::summarize;
     for (const auto& input : s.inputs) {
       std::vector<TrialRecord> subset;

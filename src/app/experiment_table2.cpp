@@ -12,6 +12,7 @@
 
 #include "app/completion_config.hpp"
 #include "app/experiments.hpp"
+#include "app/figures.hpp"
 #include "app/sim_config.hpp"
 #include "completion/surface/surface.hpp"
 #include "grasp/grasp.hpp"
@@ -140,7 +141,7 @@ Completed complete_view(const View& view, const Table2Settings& s, const std::st
 
 /// One cell: perceive, complete, plan once; then every execution. Returns the execution rows (or
 /// one failed row).
-std::vector<TrialRecord> table2_cell(const ExperimentContext& ctx, const Table2Settings& s,
+std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Settings& s,
                                      const std::vector<LoadedObject>& clutter, const TrialSpec& t) {
   const LoadedObject& target = ctx.objects[t.object];
   const std::string& method = t.variant;
@@ -231,6 +232,8 @@ std::vector<TrialRecord> table2_cell(const ExperimentContext& ctx, const Table2S
   std::size_t before_ik = plan.grasps.size() + plan.rejected[std::size_t(grasp::Verdict::no_ik)];
 
   std::vector<TrialRecord> rows;
+  std::optional<grasp::Grasp> first_grasp;
+  std::string first_outcome = before_ik ? "no reachable grasp (no IK)" : "no grasp";
   const RandomStream executions = ctx.stream(t, "execution");
   for (std::size_t k = 0; k < s.sigma_scales.size(); ++k) {
     grasp::ExecutionOptions eo = s.execution;
@@ -260,11 +263,38 @@ std::vector<TrialRecord> table2_cell(const ExperimentContext& ctx, const Table2S
       const grasp::Execution x =
           grasp::execute_grasp(found.grasp, truth, com, true_obstacles, s.planner.gripper, eo, error);
       r.set("success", x.success ? 1.0 : 0.0);  // numeric, so that summaries average it
+      if (k == 0 && e == 0) {
+        first_grasp = found.grasp;
+        first_outcome = x.success ? "lifted" : x.failure;
+      }
       r.set("failure", x.failure);
       r.set("width_mm", x.width * 1e3);
       r.set("moment_arm_mm", x.moment_arm * 1e3);
       rows.push_back(r);
     }
+  }
+  if (ctx.report() && t.trial == 0) {
+    // The scene as planned: completion over the truth, what was seen, the grasps, the one executed.
+    SceneFigure f;
+    f.focus = Vec3(location.xy.x(), location.xy.y(), 0.5 * bounding_box(truth_mesh.vertices).extents().z());
+    f.radius = 0.5 * bounding_box(truth_mesh.vertices).extents().maxCoeff() + 0.05;
+    for (std::size_t i = 1; i < scene.objects.size(); ++i)
+      f.meshes.emplace_back(transformed(scene.objects[i].mesh, scene.objects[i].world_T_object), colours::clutter);
+    f.meshes.emplace_back(truth_mesh, colours::truth);
+    f.meshes.emplace_back(completed.mesh, colours::completion);
+    f.points.emplace_back(view->cloud.points, colours::observed);
+    std::vector<std::pair<Vec3, Vec3>> closing;
+    const std::size_t stride = std::max<std::size_t>(1, plan.grasps.size() / 150);
+    for (std::size_t i = 0; i < plan.grasps.size(); i += stride)
+      closing.emplace_back(plan.grasps[i].contacts[0], plan.grasps[i].contacts[1]);
+    f.lines.emplace_back(closing, colours::grasp_lines);
+    if (first_grasp)
+      for (const auto& b : grasp::gripper_boxes(s.planner.gripper, first_grasp->world_T_tcp(), first_grasp->opening))
+        f.boxes.push_back({{b.world_T_box, b.half_extents}, colours::gripper});
+    ctx.add_figure("Scenes", render_scene(f), fmt::format("table2_{}_{}_{}.png", target.spec.name, t.location, method),
+                   fmt::format("{} at {}, {}: completion (orange) over the truth (green), observed points (blue), "
+                               "{} grasps (green lines, at most 150 drawn), the first execution's grasp (dark): {}",
+                               target.spec.name, t.location, method, plan.grasps.size(), first_outcome));
   }
   return rows;
 }
@@ -303,7 +333,7 @@ CellStats cell_stats(const ExperimentContext& ctx, const std::string& object, co
   return c;
 }
 
-std::string markdown(const ExperimentContext& ctx, const Table2Settings& s) {
+std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
   using results::format_number;
   const double scale = s.sigma_scales.front();
   std::vector<std::string> header{"", "method"};
@@ -355,6 +385,49 @@ std::string markdown(const ExperimentContext& ctx, const Table2Settings& s) {
       ctx.name(), s.executions, 1e3 * s.execution.sigma_translation * scale,
       s.execution.sigma_rotation * scale * 180 / M_PI, ctx.seed());
   md += results::markdown_table(header, rows);
+  ctx.add_table("Table II", "Success with 95 % Wilson intervals and grasp counts, the paper's beside ours (table2.md).",
+                header, rows);
+  if (ctx.report()) {
+    // Success per cell and method with intervals, grasp counts above the bars, the paper's in grey.
+    report::BarChart chart;
+    chart.title = "Table II: success per object and location";
+    chart.y_label = "success (%)";
+    chart.y_min = 0.0;
+    chart.y_max = 100.0;
+    for (std::size_t c = 2; c < header.size(); ++c) chart.groups.push_back(header[c]);
+    for (const auto& method : s.methods) {
+      chart.series.push_back(method);
+      std::vector<double> v;
+      std::vector<report::Interval> iv;
+      std::vector<std::string> labels;
+      for (const auto& [o, loc] : cells) {
+        const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, scale);
+        const auto [lo, hi] = wilson(c.successes, c.executions);
+        v.push_back(c.executions ? 100.0 * c.successes / c.executions : std::nan(""));
+        iv.push_back({100 * lo, 100 * hi});
+        labels.push_back(std::isnan(c.grasps) ? "" : results::format_number(c.grasps, 0));
+      }
+      chart.values.push_back(v);
+      chart.intervals.push_back(iv);
+      chart.labels.push_back(labels);
+    }
+    if (!s.paper_names.empty())
+      for (const auto& method : s.methods) {
+        chart.series.push_back(method + " (paper)");
+        std::vector<double> v;
+        for (const auto& [o, loc] : cells) {
+          const PaperCell* p = paper_cell(o, loc);
+          v.push_back(p ? (method == "extrusion" ? p->extrusion_success : p->superquadric_success) : std::nan(""));
+        }
+        chart.values.push_back(v);
+        chart.intervals.push_back(std::vector<report::Interval>(v.size()));
+        chart.labels.push_back(std::vector<std::string>(v.size()));
+      }
+    chart.width = 1400;
+    ctx.add_figure("Table II", report::bar_chart(chart), "table2_success.png",
+                   "Success per cell with 95 % Wilson intervals; our grasp counts above the bars; the paper's "
+                   "success (3 trials per cell) beside ours.");
+  }
 
   // Failure reasons, per method.
   md += "\n## Why executions failed\n\n";
@@ -369,6 +442,7 @@ std::string markdown(const ExperimentContext& ctx, const Table2Settings& s) {
     for (const auto& [why, n] : count) reasons.push_back({method, why, std::to_string(n)});
   }
   md += results::markdown_table({"method", "failure", "executions"}, reasons);
+  ctx.add_table("Table II", "Why executions failed.", {"method", "failure", "executions"}, reasons);
 
   if (s.sigma_scales.size() > 1) {
     md += "\n## Success against calibration noise\n\n";
@@ -391,6 +465,7 @@ std::string markdown(const ExperimentContext& ctx, const Table2Settings& s) {
     std::vector<std::string> h{"σ translation (mm)", "σ rotation (deg)"};
     for (const auto& m : s.methods) h.push_back(m);
     md += results::markdown_table(h, sweep);
+    ctx.add_table("Calibration sweep", "Success against calibration noise, all cells together.", h, sweep);
   }
   return md;
 }

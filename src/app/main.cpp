@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   run_cmd->add_option("-s,--seed", seed, "seed of every random stream (default: config `seed`)")
       ->check(CLI::NonNegativeNumber);
+  std::string report = "on";
+  run_cmd->add_option("--report", report, "figures/ and index.html: on | off (off skips rendering)")
+      ->check(CLI::IsMember({"on", "off"}));
   run_cmd->add_option("--meshes", meshes, "folder with MANIFEST.yaml of the YCB meshes (default $SYMGRASP_MESHES, "
                                           "else ../shared/meshes)");
 
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
     if (threads >= 0) run.threads = threads;
     if (seed >= 0) run.seed = std::uint64_t(seed);
     if (!meshes.empty()) run.meshes = meshes;
+    run.report = report == "on";
     return app::run_command(run);
   }
   if (*list_cmd) return app::list_command(what, list_meshes.empty() ? std::nullopt : std::optional<std::filesystem::path>(list_meshes));

@@ -6,11 +6,50 @@
 #include <tbb/task_arena.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <ctime>
 
 #include "app/app.hpp"
 #include "app/exit_codes.hpp"
 
 namespace symgrasp::app {
+
+namespace {
+
+// index.html: the run's metadata, the experiment's tables and figures, and the YCB attribution
+// where YCB meshes were used (their licence, CC BY 4.0, asks for it).
+void write_page(ExperimentContext& ctx, const Experiment& experiment, const results::RunInfo& run, std::size_t failed) {
+  report::Page page;
+  page.title = fmt::format("{} — {}", ctx.name(), experiment.name);
+  page.intro = experiment.description + ".";
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  page.metadata = {{"config", run.config_path},
+                   {"experiment", experiment.name},
+                   {"seed", std::to_string(ctx.seed())},
+                   {"threads", std::to_string(ctx.threads())},
+                   {"revision", build_info().revision},
+                   {"date", date},
+                   {"rows", fmt::format("{} ({} failed)", ctx.records.size(), failed)},
+                   {"wall time", fmt::format("{:.1f} s", run.wall_ms / 1000.0)},
+                   {"files", fmt::format("{}", fmt::join(ctx.outputs(), ", "))}};
+  page.sections = ctx.page_sections();
+  bool ycb = false;
+  for (const auto& o : ctx.objects) ycb = ycb || o.spec.dataset == "ycb";
+  for (const auto& r : ctx.records) ycb = ycb || r.text("object").rfind("ycb/", 0) == 0;
+  if (ycb)
+    page.attribution = {"YCB object meshes: B. Calli, A. Walsman, A. Singh, S. Srinivasa, P. Abbeel, A. M. Dollar, "
+                        "\"The YCB Object and Model Set\", ICAR 2015, and \"Benchmarking in Manipulation Research\", "
+                        "IEEE Robotics & Automation Magazine 2015; licensed under CC BY 4.0, "
+                        "https://creativecommons.org/licenses/by/4.0/ (used unmodified apart from unit and frame "
+                        "normalization)."};
+  report::write_html_page(page, ctx.out_dir() / "index.html");
+  ctx.note_output("index.html");
+}
+
+}  // namespace
 
 int run_command(const RunOptions& options) {
   return run_verb([&] {
@@ -59,6 +98,7 @@ int run_command(const RunOptions& options) {
     ctx.locations = locations;
     ctx.trials = trials;
     ctx.objects.resize(specs.size());
+    ctx.set_report(options.report);
     // Every mesh loads before any trial: a broken file is bad input (exit 2), not a failed row.
     std::vector<std::string> errors(specs.size());
     tbb::task_arena arena(threads);
@@ -89,6 +129,7 @@ int run_command(const RunOptions& options) {
     results::RunInfo run{name, experiment_name, options.config.string(), config.text(), seed, threads, wall.elapsed_ms()};
     ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
     ctx.write_output("results.json", results::make_results_json(run, ctx.records, ctx.summaries).dump() + "\n");
+    if (ctx.report()) write_page(ctx, experiment, run, failed);
     for (const auto& r : ctx.records)
       if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.text("object"),
                                               r.text("location"), r.number("trial"), r.reason);

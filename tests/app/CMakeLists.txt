@@ -12,3 +12,12 @@ foreach(config ${ci_configs})
                    ${PROJECT_SOURCE_DIR}/results/baseline/${name}.json ${CMAKE_BINARY_DIR}/ci-results/${name})
   set_tests_properties(regression.${name} PROPERTIES TIMEOUT 900)
 endforeach()
+
+# The HTML page of a CI run in headless Chromium (issue 7): no console errors, every image loads,
+# tables present. Runs after regression.ci-table2 has written its page; skipped (77) without Chromium.
+if(TEST regression.ci-table2)
+  add_test(NAME report.ci-table2-page
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/report/check_page.py ${CMAKE_BINARY_DIR}/ci-results/ci-table2/index.html)
+  set_tests_properties(regression.ci-table2 PROPERTIES FIXTURES_SETUP ci_table2_page)
+  set_tests_properties(report.ci-table2-page PROPERTIES FIXTURES_REQUIRED ci_table2_page SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()

@@ -340,3 +340,20 @@ TEST(Cli, GraspAMeshFromAFile) {
   const BenchRun bad = bench("grasp --mesh " + mesh.string() + " --family spiral --out " + d.string());
   EXPECT_EQ(bad.code, 2) << bad.output;
 }
+
+TEST(Cli, ReportOffWritesNoFiguresAndNoPage) {
+  const fs::path on = scratch("report_on"), off = scratch("report_off");
+  ASSERT_EQ(bench("run --config benchmarks/ci-table2.yaml --out " + on.string()).code, 0);
+  const BenchRun r = bench("run --config benchmarks/ci-table2.yaml --report off --out " + off.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(on / "index.html"));
+  EXPECT_TRUE(fs::exists(on / "figures" / "table2_success.png"));
+  EXPECT_TRUE(fs::exists(on / "figures" / "thumbs" / "table2_success.png"));
+  EXPECT_FALSE(fs::exists(off / "index.html"));
+  EXPECT_FALSE(fs::exists(off / "figures"));
+  // Rendering changes nothing else: the tables are the same.
+  const auto untimed = [](const std::string& csv) {
+    return csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms");
+  };
+  EXPECT_EQ(untimed(read(on / "table2.csv")), untimed(read(off / "table2.csv")));
+}
