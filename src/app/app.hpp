@@ -30,7 +30,22 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;    ///< default config `seed`
   std::optional<fs::path> meshes;       ///< YCB folder, overrides config and $SYMGRASP_MESHES
   bool report = true;                   ///< figures/ and index.html (`--report off` skips rendering)
+  /// Continue a killed run in `out`: trials its journal (trials.jsonl) holds are not run again.
+  bool resume = false;
+  /// Run only slice `first` of `second` (1-based) of every experiment's trials (`--shard K/N`).
+  std::optional<std::pair<int, int>> shard;
 };
+
+/// Options of `bench merge`: shard output folders combined into one run.
+struct MergeOptions {
+  std::vector<fs::path> shards;  ///< output folders of `bench run --shard K/N`, each with trials.jsonl
+  fs::path out;
+  bool report = true;
+  std::optional<fs::path> meshes;
+};
+/// `bench merge`: the shards' trials, checked to come from one config and seed and to cover every
+/// trial once, go through the experiment's tables as one run would. 0 ok, 2 bad input.
+int merge_command(const MergeOptions& options);
 
 class ObjectResolver;
 
@@ -77,6 +92,19 @@ class ExperimentContext {
   /// A body that throws yields a record with status "failed" and the exception's message.
   void run_trials(const std::vector<TrialSpec>& trials,
                   const std::function<results::TrialRecord(const TrialSpec&)>& body);
+  /// As run_trials, for bodies that return several rows per trial (Table II: one per execution).
+  void run_trials_multi(const std::vector<TrialSpec>& trials,
+                        const std::function<std::vector<results::TrialRecord>(const TrialSpec&)>& body);
+
+  // Resume, shards and merges (docs/RESULTS.md "Journal"): every finished trial's rows are
+  // appended to the journal; trials found in `prior` are taken from it instead of run.
+  /// Rows of trials finished before, by trial key; with `compute_missing` false a trial missing
+  /// from it is an error (a merge must not compute).
+  void set_prior(std::map<std::string, std::vector<results::TrialRecord>> prior, bool compute_missing);
+  /// Appends each finished trial's rows to `path` (one JSON line per trial), after `header`.
+  void set_journal(const fs::path& path, const std::string& header_line, bool truncate);
+  /// Only trials whose index in each run_trials call is `index - 1` modulo `count`.
+  void set_shard(int index, int count) { shard_index_ = index, shard_count_ = count; }
 
   std::vector<results::TrialRecord> records;
   std::vector<results::SummaryEntry> summaries;
@@ -111,6 +139,13 @@ class ExperimentContext {
   int threads_;
   std::vector<std::string> outputs_;
   bool report_ = true;
+  std::map<std::string, std::vector<results::TrialRecord>> prior_;
+  bool compute_missing_ = true;
+  fs::path journal_;
+  std::mutex journal_mutex_;
+  int shard_index_ = 1, shard_count_ = 1;
+  int calls_ = 0;
+  void append_journal(const std::string& key, const std::vector<results::TrialRecord>& rows);
   mutable std::mutex page_mutex_;
   std::vector<report::Section> sections_;
   report::Section& section(const std::string& heading);

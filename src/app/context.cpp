@@ -5,7 +5,15 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+
 #include "app/app.hpp"
+#include "app/journal.hpp"
 
 namespace symgrasp::app {
 
@@ -27,35 +35,87 @@ std::vector<TrialSpec> ExperimentContext::all_trials(const std::vector<std::stri
   return out;
 }
 
+std::string trial_key(int call, const std::string& object, const TrialSpec& t) {
+  return fmt::format("{}|{}|{}|{}|{}", call, object, t.location, t.trial, t.variant);
+}
+
+void ExperimentContext::set_prior(std::map<std::string, std::vector<results::TrialRecord>> prior, bool compute_missing) {
+  prior_ = std::move(prior);
+  compute_missing_ = compute_missing;
+}
+
+void ExperimentContext::set_journal(const fs::path& path, const std::string& header_line, bool truncate) {
+  journal_ = path;
+  if (truncate || !fs::exists(path)) write_file_atomic(path.string(), header_line + "\n");
+}
+
 void ExperimentContext::run_trials(const std::vector<TrialSpec>& trials,
                                    const std::function<results::TrialRecord(const TrialSpec&)>& body) {
-  std::vector<results::TrialRecord> out(trials.size());
-  auto one = [&](std::size_t i) {
+  run_trials_multi(trials, [&](const TrialSpec& t) { return std::vector<results::TrialRecord>{body(t)}; });
+}
+
+void ExperimentContext::run_trials_multi(
+    const std::vector<TrialSpec>& trials,
+    const std::function<std::vector<results::TrialRecord>(const TrialSpec&)>& body) {
+  const int call = calls_++;
+  std::vector<std::vector<results::TrialRecord>> out(trials.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    if (int(i % std::size_t(shard_count_)) != shard_index_ - 1) continue;  // another shard's
+    const std::string key = trial_key(call, objects.at(trials[i].object).spec.full_name(), trials[i]);
+    const auto it = prior_.find(key);
+    if (it != prior_.end()) out[i] = it->second;
+    else if (compute_missing_) todo.push_back(i);
+    else throw InputError("no shard holds trial " + key + ": merge every shard of the run");
+  }
+  Progress progress(todo.size(), trials.size() - todo.size());
+  auto one = [&](std::size_t n) {
+    const std::size_t i = todo[n];
     const TrialSpec& t = trials[i];
+    std::vector<results::TrialRecord> rows;
     try {
-      out[i] = body(t);
+      rows = body(t);
     } catch (const std::exception& e) {
-      out[i] = results::TrialRecord{};
-      out[i].status = "failed";
-      out[i].reason = e.what();
+      rows.assign(1, results::TrialRecord{});
+      rows[0].status = "failed";
+      rows[0].reason = e.what();
     }
     // Every row names its trial, whatever the body set.
-    results::TrialRecord& r = out[i];
-    results::TrialRecord keyed;
-    keyed.set("object", objects.at(t.object).spec.full_name());
-    keyed.set("location", t.location);
-    keyed.set("trial", t.trial);
-    for (auto& [k, v] : r.values)
-      if (k != "object" && k != "location" && k != "trial") keyed.set(k, v);
-    keyed.status = r.status;
-    keyed.reason = r.reason;
-    r = std::move(keyed);
+    for (results::TrialRecord& r : rows) {
+      results::TrialRecord keyed;
+      keyed.set("object", objects.at(t.object).spec.full_name());
+      keyed.set("location", t.location);
+      keyed.set("trial", t.trial);
+      for (auto& [k, v] : r.values)
+        if (k != "object" && k != "location" && k != "trial") keyed.set(k, v);
+      keyed.status = r.status;
+      keyed.reason = r.reason;
+      r = std::move(keyed);
+    }
+    if (!journal_.empty()) append_journal(trial_key(call, objects.at(t.object).spec.full_name(), t), rows);
+    out[i] = std::move(rows);
+    progress.done();
   };
   tbb::task_arena arena(threads_);
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t(0), trials.size(), one, tbb::simple_partitioner());
-  });
-  records.insert(records.end(), std::make_move_iterator(out.begin()), std::make_move_iterator(out.end()));
+  arena.execute([&] { tbb::parallel_for(std::size_t(0), todo.size(), one, tbb::simple_partitioner()); });
+  progress.finish();
+  for (auto& rows : out)
+    records.insert(records.end(), std::make_move_iterator(rows.begin()), std::make_move_iterator(rows.end()));
+}
+
+void ExperimentContext::append_journal(const std::string& key, const std::vector<results::TrialRecord>& rows) {
+  results::Json recs = results::Json::array();
+  for (const auto& r : rows) recs.push_back(record_json(r));
+  const std::string line =
+      results::Json(results::Json::Object{{"key", key}, {"records", recs}}).dump(0) + "\n";
+  // One write per line, appended and flushed before the trial counts as done: a run killed at
+  // any moment leaves whole lines, at most the last one cut (and ignored on resume).
+  std::lock_guard<std::mutex> lock(journal_mutex_);
+  std::FILE* f = std::fopen(journal_.c_str(), "ab");
+  if (!f) throw std::runtime_error(journal_.string() + ": cannot append to the journal");
+  std::fwrite(line.data(), 1, line.size(), f);
+  std::fflush(f);
+  std::fclose(f);
 }
 
 report::Section& ExperimentContext::section(const std::string& heading) {

@@ -541,30 +541,17 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
 
   return [s](ExperimentContext& ctx) {
     const std::vector<LoadedObject> clutter = load_clutter(s.clutter, *ctx.resolver, ctx.out_dir() / "meshes");
-    std::mutex mutex;
-    std::map<std::tuple<std::size_t, std::string, int, std::string>, std::vector<TrialRecord>> rows;
-    const std::vector<TrialSpec> cells = ctx.all_trials(s.methods);
-    ctx.run_trials(cells, [&](const TrialSpec& t) {
-      std::vector<TrialRecord> r = table2_cell(ctx, s, clutter, t);
-      TrialRecord cell = r.front();
-      std::lock_guard<std::mutex> lock(mutex);
-      rows[{t.object, t.location, t.trial, t.variant}] = std::move(r);
-      return cell;
-    });
-    // One row per execution, in trial order; a cell that failed (or threw) keeps its one row.
-    std::vector<TrialRecord> expanded;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const TrialSpec& t = cells[i];
-      const auto it = rows.find({t.object, t.location, t.trial, t.variant});
-      if (it == rows.end() || ctx.records[i].status != "ok") {
-        TrialRecord r = ctx.records[i];
+    ctx.run_trials_multi(ctx.all_trials(s.methods), [&](const TrialSpec& t) {
+      try {
+        return table2_cell(ctx, s, clutter, t);
+      } catch (const std::exception& e) {  // keep the method so that the tables place the row
+        TrialRecord r;
         r.set("method", t.variant);
-        expanded.push_back(r);
-        continue;
+        r.status = "failed";
+        r.reason = e.what();
+        return std::vector<TrialRecord>{r};
       }
-      for (auto& r : it->second) expanded.push_back(std::move(r));
-    }
-    ctx.records = std::move(expanded);
+    });
     for (const auto& method : s.methods) {
       std::vector<TrialRecord> subset;
       for (const auto& r : ctx.records)

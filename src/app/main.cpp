@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <malloc.h>
 
+#include <cstdio>
+
 #include "app/app.hpp"
 
 int main(int argc, char** argv) {
@@ -37,6 +39,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   run_cmd->add_option("-s,--seed", seed, "seed of every random stream (default: config `seed`)")
       ->check(CLI::NonNegativeNumber);
+  bool resume = false;
+  std::string shard;
+  run_cmd->add_flag("--resume", resume, "continue a killed run in --out: trials its journal (trials.jsonl) holds are kept");
+  run_cmd->add_option("--shard", shard, "run slice K of N of the trials (K/N, 1 <= K <= N); combine with bench merge");
   std::string report = "on";
   run_cmd->add_option("--report", report, "figures/ and index.html: on | off (off skips rendering)")
       ->check(CLI::IsMember({"on", "off"}));
@@ -76,6 +82,14 @@ int main(int argc, char** argv) {
   grasp_cmd->add_option("--seed", grasp_seed, "seed of the site sampling and the search start")->check(CLI::NonNegativeNumber);
   grasp_cmd->add_option("-o,--out", grasp.out, "output folder")->required();
 
+  app::MergeOptions merge;
+  std::string merge_report = "on", merge_meshes;
+  auto* merge_cmd = cli.add_subcommand("merge", "combine the output folders of bench run --shard K/N into one run");
+  merge_cmd->add_option("shards", merge.shards, "shard output folders (each with trials.jsonl)")->required()->check(CLI::ExistingDirectory);
+  merge_cmd->add_option("-o,--out", merge.out, "output folder of the combined run")->required();
+  merge_cmd->add_option("--report", merge_report, "figures/ and index.html: on | off")->check(CLI::IsMember({"on", "off"}));
+  merge_cmd->add_option("--meshes", merge_meshes, "folder with MANIFEST.yaml of the YCB meshes");
+
   std::string what = "all", list_meshes;
   auto* list_cmd = cli.add_subcommand("list", "list experiments, datasets, objects, locations and metrics");
   list_cmd->add_option("what", what, "all | experiments | datasets | objects | locations | metrics");
@@ -103,10 +117,25 @@ int main(int argc, char** argv) {
     if (seed >= 0) run.seed = std::uint64_t(seed);
     if (!meshes.empty()) run.meshes = meshes;
     run.report = report == "on";
+    run.resume = resume;
+    if (!shard.empty()) {
+      int k = 0, n = 0;
+      char tail = 0;
+      if (std::sscanf(shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n) {
+        spdlog::error("--shard '{}': expected K/N with 1 <= K <= N, e.g. 2/8", shard);
+        return int(ExitCode::kBadInput);
+      }
+      run.shard = std::make_pair(k, n);
+    }
     return app::run_command(run);
   }
   if (*list_cmd) return app::list_command(what, list_meshes.empty() ? std::nullopt : std::optional<std::filesystem::path>(list_meshes));
   if (*check_cmd) return app::check_command(baseline, results_file, update, reason);
+  if (*merge_cmd) {
+    merge.report = merge_report == "on";
+    if (!merge_meshes.empty()) merge.meshes = merge_meshes;
+    return app::merge_command(merge);
+  }
   if (*grasp_cmd) {
     if (axis_point.size() == 3) grasp.axis_point = Vec3(axis_point[0], axis_point[1], axis_point[2]);
     if (axis_direction.size() == 3) grasp.axis_direction = Vec3(axis_direction[0], axis_direction[1], axis_direction[2]);

@@ -8,10 +8,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cstdio>
 #include <ctime>
+#include <set>
 
 #include "app/app.hpp"
 #include "app/exit_codes.hpp"
+#include "app/journal.hpp"
 
 namespace symgrasp::app {
 
@@ -51,8 +54,52 @@ void write_page(ExperimentContext& ctx, const Experiment& experiment, const resu
 
 }  // namespace
 
+int execute_run(const RunOptions& options, const std::map<std::string, std::vector<results::TrialRecord>>* merged);
+
 int run_command(const RunOptions& options) {
+  return run_verb([&] { return execute_run(options, nullptr); });
+}
+
+int merge_command(const MergeOptions& options) {
   return run_verb([&] {
+    if (options.shards.empty()) throw InputError("bench merge: no shard folder given");
+    std::map<std::string, std::vector<results::TrialRecord>> all;
+    std::optional<JournalHeader> first;
+    std::set<int> seen;
+    int count = 0;
+    for (const fs::path& dir : options.shards) {
+      const Journal j = read_journal(dir / "trials.jsonl");
+      const JournalHeader& h = j.header;
+      if (!first) first = h;
+      if (h.experiment != first->experiment || h.config_hash != first->config_hash || h.seed != first->seed)
+        throw InputError(fmt::format("{}: shard of another run (experiment {}, seed {}, config {}) than {} "
+                                     "(experiment {}, seed {}, config {})", dir.string(), h.experiment, h.seed,
+                                     h.config_path, options.shards.front().string(), first->experiment, first->seed,
+                                     first->config_path));
+      int k = 0, n = 0;
+      if (h.shard.empty() || std::sscanf(h.shard.c_str(), "%d/%d", &k, &n) != 2)
+        throw InputError(dir.string() + ": not a shard (run with --shard K/N)");
+      if (count && n != count) throw InputError(fmt::format("{}: shard {} of a {}-way split, others are {}-way", dir.string(), h.shard, n, count));
+      count = n;
+      if (!seen.insert(k).second) throw InputError(fmt::format("{}: shard {} given twice", dir.string(), h.shard));
+      for (auto& [key, rows] : j.trials)
+        if (!all.emplace(key, rows).second) throw InputError(dir.string() + ": trial " + key + " is in two shards");
+    }
+    if (int(seen.size()) != count)
+      throw InputError(fmt::format("{} of {} shards given: merge all of them", seen.size(), count));
+    RunOptions run;
+    run.config = first->config_path;
+    run.out = options.out;
+    run.seed = first->seed;
+    run.report = options.report;
+    run.meshes = options.meshes;
+    if (!fs::exists(run.config)) throw InputError(run.config.string() + ": the shards' config is gone");
+    return execute_run(run, &all);
+  });
+}
+
+int execute_run(const RunOptions& options, const std::map<std::string, std::vector<results::TrialRecord>>* merged) {
+  {
     const Stopwatch wall;
     const io::ConfigSection config = io::ConfigSection::load_file(options.config);
     const std::string name = config.string("name", options.config.stem().string(),
@@ -99,6 +146,35 @@ int run_command(const RunOptions& options) {
     ctx.trials = trials;
     ctx.objects.resize(specs.size());
     ctx.set_report(options.report);
+    // The journal: what a --resume or a merge reads back (docs/RESULTS.md).
+    JournalHeader header{experiment_name, fs::absolute(options.config).lexically_normal().string(),
+                         config_hash(config.text()), seed,
+                         options.shard ? fmt::format("{}/{}", options.shard->first, options.shard->second) : ""};
+    const fs::path journal = out_dir / "trials.jsonl";
+    if (merged) {
+      ctx.set_prior(*merged, false);
+      std::string text = header.line() + "\n";
+      for (const auto& [key, rows] : *merged) {
+        results::Json recs = results::Json::array();
+        for (const auto& r : rows) recs.push_back(record_json(r));
+        text += results::Json(results::Json::Object{{"key", key}, {"records", recs}}).dump(0) + "\n";
+      }
+      write_file_atomic(journal.string(), text);
+      ctx.set_journal(journal, header.line(), false);
+    } else if (options.resume && fs::exists(journal)) {
+      Journal j = read_journal(journal);
+      if (j.header.experiment != header.experiment || j.header.config_hash != header.config_hash ||
+          j.header.seed != header.seed || j.header.shard != header.shard)
+        throw InputError(journal.string() + ": written by another config, seed or shard; run without --resume or "
+                         "with another --out");
+      spdlog::info("resuming {}: {} trials done", out_dir.string(), j.trials.size());
+      ctx.set_prior(std::move(j.trials), true);
+      ctx.set_journal(journal, header.line(), false);
+    } else {
+      if (options.resume) spdlog::warn("{}: nothing to resume, starting the run", journal.string());
+      ctx.set_journal(journal, header.line(), true);
+    }
+    if (options.shard) ctx.set_shard(options.shard->first, options.shard->second);
     // Every mesh loads before any trial: a broken file is bad input (exit 2), not a failed row.
     std::vector<std::string> errors(specs.size());
     tbb::task_arena arena(threads);
@@ -136,7 +212,7 @@ int run_command(const RunOptions& options) {
     spdlog::info("{} trials, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), failed, run.wall_ms,
                  fmt::join(ctx.outputs(), ", "));
     return int(ExitCode::kOk);
-  });
+  }
 }
 
 }  // namespace symgrasp::app

@@ -1,7 +1,9 @@
 // End-to-end tests of the bench command line: exit codes and the messages users see.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -356,4 +358,105 @@ TEST(Cli, ReportOffWritesNoFiguresAndNoPage) {
     return csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms");
   };
   EXPECT_EQ(untimed(read(on / "table2.csv")), untimed(read(off / "table2.csv")));
+}
+
+namespace {
+
+// A run's rows from results.json without the timing columns (names ending in _ms).
+std::vector<std::string> untimed_records(const fs::path& results) {
+  std::vector<std::string> out;
+  const Json doc = Json::parse_file(results);
+  for (const Json& rec : doc.find("records")->as_array()) {
+    Json::Object kept;
+    for (const auto& [k, v] : rec.as_object())
+      if (k.size() < 3 || k.compare(k.size() - 3, 3, "_ms") != 0) kept.emplace_back(k, v);
+    out.push_back(Json(kept).dump(0));
+  }
+  return out;
+}
+
+std::size_t lines_in(const fs::path& p) {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+}  // namespace
+
+TEST(Cli, EveryCiConfigIsIdenticalAcrossThreadCounts) {
+  // Trials run in parallel with streams keyed by trial, never by thread: one thread or two, the
+  // same rows (timings aside), for every experiment's CI config.
+  int configs = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(SYMGRASP_SOURCE_DIR) / "benchmarks")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("ci-", 0) != 0 || entry.path().extension() != ".yaml") continue;
+    ++configs;
+    const fs::path one = scratch("threads1_" + name), two = scratch("threads2_" + name);
+    const BenchRun a = bench("run --config benchmarks/" + name + " --threads 1 --report off --out " + one.string());
+    const BenchRun b = bench("run --config benchmarks/" + name + " --threads 2 --report off --out " + two.string());
+    ASSERT_EQ(a.code, 0) << name << "\n" << a.output;
+    ASSERT_EQ(b.code, 0) << name << "\n" << b.output;
+    EXPECT_EQ(untimed_records(one / "results.json"), untimed_records(two / "results.json")) << name;
+  }
+  EXPECT_GE(configs, 6);
+}
+
+TEST(Cli, ResumeAfterSigkillGivesTheSameTables) {
+  // ci-table1 on one thread (12 trials of a few hundred ms), killed with SIGKILL once two trials
+  // are in its journal, then resumed: the tables match an uninterrupted run.
+  const fs::path whole = scratch("resume_whole"), killed = scratch("resume_killed");
+  ASSERT_EQ(bench("run --config benchmarks/ci-table1.yaml --threads 1 --report off --out " + whole.string()).code, 0);
+  const fs::path pid_file = killed / "pid";
+  const std::string start = std::string("cd ") + SYMGRASP_SOURCE_DIR + " && " + SYMGRASP_BENCH_EXE +
+                            " run --config benchmarks/ci-table1.yaml --threads 1 --report off --out " + killed.string() +
+                            " > " + (killed / "log").string() + " 2>&1 & echo $! > " + pid_file.string();
+  ASSERT_EQ(std::system(start.c_str()), 0);
+  pid_t pid = 0;
+  for (int i = 0; i < 200 && pid == 0; ++i) {
+    std::ifstream(pid_file) >> pid;
+    if (pid == 0) ::usleep(10000);
+  }
+  ASSERT_GT(pid, 0);
+  const fs::path journal = killed / "trials.jsonl";
+  for (int i = 0; i < 3000 && lines_in(journal) < 3; ++i) ::usleep(10000);  // header + 2 trials
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  while (::kill(pid, 0) == 0) ::usleep(10000);  // gone (the shell reaps it)
+  const std::size_t done = lines_in(journal) - 1;
+  EXPECT_GE(done, 2u);
+  EXPECT_LT(done, 12u) << "the run finished before it was killed: the test proves nothing";
+  EXPECT_FALSE(fs::exists(killed / "table1.csv"));
+  const BenchRun r = bench("run --config benchmarks/ci-table1.yaml --threads 1 --report off --resume --out " + killed.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("resuming"), std::string::npos) << r.output;
+  EXPECT_EQ(untimed_records(whole / "results.json"), untimed_records(killed / "results.json"));
+  EXPECT_EQ(lines_in(journal), 13u);
+  // A journal of another seed is refused.
+  const BenchRun other = bench("run --config benchmarks/ci-table1.yaml --seed 7 --resume --out " + killed.string());
+  EXPECT_EQ(other.code, 2) << other.output;
+}
+
+TEST(Cli, ShardsMergeToTheSingleRun) {
+  const fs::path whole = scratch("shard_whole"), s1 = scratch("shard_1"), s2 = scratch("shard_2"),
+                 merged = scratch("shard_merged");
+  ASSERT_EQ(bench("run --config benchmarks/ci-table2.yaml --report off --out " + whole.string()).code, 0);
+  ASSERT_EQ(bench("run --config benchmarks/ci-table2.yaml --report off --shard 1/2 --out " + s1.string()).code, 0);
+  ASSERT_EQ(bench("run --config benchmarks/ci-table2.yaml --report off --shard 2/2 --out " + s2.string()).code, 0);
+  const auto whole_rows = untimed_records(whole / "results.json");
+  // Each shard holds part of the rows, together all of them.
+  const std::size_t part1 = untimed_records(s1 / "results.json").size(), part2 = untimed_records(s2 / "results.json").size();
+  EXPECT_GT(part1, 0u);
+  EXPECT_GT(part2, 0u);
+  EXPECT_EQ(part1 + part2, whole_rows.size());
+  const BenchRun r = bench("merge " + s1.string() + " " + s2.string() + " --out " + merged.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(whole_rows, untimed_records(merged / "results.json"));
+  const auto untimed = [](const std::string& csv) {
+    return csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms");
+  };
+  EXPECT_EQ(untimed(read(whole / "table2.csv")), untimed(read(merged / "table2.csv")));
+  EXPECT_EQ(read(whole / "table2.md"), read(merged / "table2.md"));
+  // One shard alone is not a run.
+  const BenchRun partial = bench("merge " + s1.string() + " --out " + scratch("shard_partial").string());
+  EXPECT_EQ(partial.code, 2) << partial.output;
 }
