@@ -17,6 +17,23 @@ option(SYMGRASP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" O
 # library is built for SSE2, so -march=native crashes PCL (BUILD-NOTES pitfall 2).
 add_compile_options(-march=x86-64-v2 -Wall -Wextra -Wpedantic)
 
+# Reliability builds (issue 8). SYMGRASP_SANITIZE: ASan + UBSan for the unit tests (build-san,
+# scripts/test --sanitize). SYMGRASP_FUZZ: clang's libFuzzer targets of fuzz/ (build-fuzz,
+# scripts/fuzz). Both need Eigen's own alignment off under ASan, and PCL then works (BUILD-NOTES
+# pitfall 3); Debian's gcc drops --as-needed under -fsanitize (pitfall 5), so it is given again.
+option(SYMGRASP_SANITIZE "ASan + UBSan build of the unit tests (scripts/test --sanitize)" OFF)
+option(SYMGRASP_FUZZ "libFuzzer targets in fuzz/ (clang only; scripts/fuzz)" OFF)
+if(SYMGRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined -Wl,--as-needed)
+endif()
+if(SYMGRASP_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
@@ -51,4 +68,7 @@ if(SYMGRASP_BUILD_TESTS)
 endif()
 if(SYMGRASP_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/benchmarks/micro/CMakeLists.txt")
   add_subdirectory(benchmarks/micro)
+endif()
+if(SYMGRASP_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,8 +1,14 @@
 // Point clouds from and to files: PLY, PCD and plain text in; binary PLY out (readable by PCL,
 // CloudCompare, MeshLab, Open3D). Written by hand: assimp drops face-less PLY vertices and PCL's
-// io module drags in VTK.
+// io module drags in VTK. Readers treat the bytes as untrusted: every count is checked against
+// the bytes present (overflow-free) before anything is read or allocated.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -34,6 +40,37 @@ double read_binary(const char* p, const std::string& t) {
   if (t == "ushort" || t == "uint16") { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
   if (t == "char" || t == "int8") return double(static_cast<signed char>(*p));
   return double(static_cast<unsigned char>(*p));
+}
+
+// A whole token as a count (decimal, >= 0); false on anything else ("-1", "12abc", "1e3").
+bool parse_count(const std::string& s, std::size_t& out) {
+  if (s.empty() || s.size() > 19 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  out = std::stoull(s);
+  return true;
+}
+
+// A whole token as a number; PCD writes missing values as nan.
+bool parse_number(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+// Header lines of `data` up to and including the one for which `last` is true; `body` is the
+// byte offset after it (data.size() when the file ends there), npos when no line matched.
+template <typename F>
+std::size_t header_lines(const std::string& data, F&& visit) {
+  std::size_t pos = 0;
+  while (pos < data.size()) {
+    const std::size_t end = data.find('\n', pos);
+    std::string line = data.substr(pos, (end == std::string::npos ? data.size() : end) - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = end == std::string::npos ? data.size() : end + 1;
+    if (visit(line)) return pos;
+  }
+  return std::string::npos;
 }
 
 // Columns x y z [nx ny nz] by name from a header's property list.
@@ -75,27 +112,28 @@ std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
+  if (!in) throw InputError(path.string() + ": cannot read the cloud file");
   return ss.str();
 }
 
 Cloud read_ply(const std::string& data, const std::string& file) {
-  std::istringstream in(data);
-  std::string line, format;
-  std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) throw InputError(file + ": not a PLY file (no 'ply' magic)");
+  if (data.rfind("ply", 0) != 0) throw InputError(file + ": not a PLY file (no 'ply' magic)");
+  std::string format;
   std::size_t vertices = 0;
   std::vector<Property> props;
-  bool in_vertex = false, other_before_vertex = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  bool in_vertex = false, other_before_vertex = false, first = true;
+  const std::size_t body = header_lines(data, [&](const std::string& line) {
+    if (first) { first = false; return false; }  // "ply"
     std::istringstream ls(line);
     std::string word;
     ls >> word;
     if (word == "format") ls >> format;
     else if (word == "element") {
-      std::string name;
-      std::size_t count;
-      ls >> name >> count;
+      std::string name, count_text;
+      ls >> name >> count_text;
+      std::size_t count = 0;
+      if (!parse_count(count_text, count))
+        throw InputError(file + ": element '" + name + "' has no valid count ('" + count_text + "')");
       in_vertex = name == "vertex";
       if (in_vertex) vertices = count;
       else if (vertices == 0 && count > 0) other_before_vertex = true;
@@ -106,8 +144,12 @@ Cloud read_ply(const std::string& data, const std::string& file) {
       ls >> name;
       if (type_size(type) == 0) throw InputError(file + ": unknown PLY property type '" + type + "'");
       props.push_back({name, type});
-    } else if (word == "end_header") break;
-  }
+    } else if (word == "end_header") {
+      return true;
+    }
+    return false;
+  });
+  if (body == std::string::npos) throw InputError(file + ": the PLY header has no 'end_header' line (truncated?)");
   if (other_before_vertex) throw InputError(file + ": the vertex element must come first");
   std::vector<std::string> names;
   for (const auto& p : props) names.push_back(p.name);
@@ -115,18 +157,22 @@ Cloud read_ply(const std::string& data, const std::string& file) {
   Cloud cloud;
   std::vector<double> v(props.size());
   if (format == "ascii") {
+    std::istringstream in(data.substr(body));
     for (std::size_t i = 0; i < vertices; ++i) {
-      for (auto& x : v)
-        if (!(in >> x)) throw InputError(fmt::format("{}: vertex {} is truncated or not numeric", file, i + 1));
+      for (auto& x : v) {
+        std::string tok;
+        if (!(in >> tok) || !parse_number(tok, x))
+          throw InputError(fmt::format("{}: vertex {} is truncated or not numeric", file, i + 1));
+      }
       add_point(cloud, v, c, fmt::format("{}: vertex {}", file, i + 1));
     }
   } else if (format == "binary_little_endian") {
     std::size_t stride = 0;
     for (const auto& p : props) stride += type_size(p.type);
-    const std::size_t offset = std::size_t(in.tellg());
-    if (data.size() < offset + vertices * stride)
-      throw InputError(fmt::format("{}: truncated: {} vertices of {} bytes announced", file, vertices, stride));
-    const char* base = data.data() + offset;
+    if (vertices > (data.size() - body) / stride)  // overflow-free: vertices * stride > bytes left
+      throw InputError(fmt::format("{}: truncated: {} vertices of {} bytes announced, {} bytes present", file, vertices,
+                                   stride, data.size() - body));
+    const char* base = data.data() + body;
     for (std::size_t i = 0; i < vertices; ++i) {
       std::size_t at = 0;
       for (std::size_t k = 0; k < props.size(); ++k) {
@@ -142,49 +188,73 @@ Cloud read_ply(const std::string& data, const std::string& file) {
 }
 
 Cloud read_pcd(const std::string& data, const std::string& file) {
-  std::istringstream in(data);
-  std::string line, encoding;
+  std::string encoding;
   std::vector<std::string> fields, types;
   std::vector<std::size_t> sizes, counts;
   std::size_t points = 0;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
+  bool have_points = false;
+  auto counts_of = [&](std::istringstream& ls, const std::string& key, std::vector<std::size_t>& out) {
     std::string item;
+    while (ls >> item) {
+      std::size_t n = 0;
+      if (!parse_count(item, n)) throw InputError(file + ": " + key + " value '" + item + "' is not a count");
+      out.push_back(n);
+    }
+  };
+  const std::size_t body = header_lines(data, [&](const std::string& line) {
+    if (line.empty() || line[0] == '#') return false;
+    std::istringstream ls(line);
+    std::string key, item;
+    ls >> key;
     if (key == "FIELDS") while (ls >> item) fields.push_back(item);
-    else if (key == "SIZE") while (ls >> item) sizes.push_back(std::stoul(item));
+    else if (key == "SIZE") counts_of(ls, key, sizes);
     else if (key == "TYPE") while (ls >> item) types.push_back(item);
-    else if (key == "COUNT") while (ls >> item) counts.push_back(std::stoul(item));
-    else if (key == "POINTS") ls >> points;
-    else if (key == "DATA") { ls >> encoding; break; }
-  }
-  if (fields.empty() || encoding.empty()) throw InputError(file + ": not a PCD file (no FIELDS or DATA line)");
+    else if (key == "COUNT") counts_of(ls, key, counts);
+    else if (key == "POINTS") {
+      std::string n;
+      ls >> n;
+      if (!parse_count(n, points)) throw InputError(file + ": POINTS '" + n + "' is not a count");
+      have_points = true;
+    } else if (key == "DATA") {
+      ls >> encoding;
+      return true;
+    }
+    return false;
+  });
+  if (fields.empty() || body == std::string::npos) throw InputError(file + ": not a PCD file (no FIELDS or DATA line)");
+  if (!have_points) throw InputError(file + ": the PCD header has no POINTS line");
   if (counts.empty()) counts.assign(fields.size(), 1);
   if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
     throw InputError(file + ": FIELDS, SIZE, TYPE and COUNT disagree in length");
-  // Expand multi-count fields into columns.
+  // Expand multi-count fields into columns; each (TYPE, SIZE) must be one the reader decodes, or
+  // the columns after it would be read at the wrong offsets.
   std::vector<std::string> names;
   std::vector<std::string> col_types;
-  for (std::size_t i = 0; i < fields.size(); ++i)
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    std::string t;
+    if (types[i] == "F" && (sizes[i] == 4 || sizes[i] == 8)) t = sizes[i] == 8 ? "double" : "float";
+    else if (types[i] == "U" && (sizes[i] == 1 || sizes[i] == 2 || sizes[i] == 4)) t = sizes[i] == 1 ? "uchar" : sizes[i] == 2 ? "ushort" : "uint";
+    else if (types[i] == "I" && (sizes[i] == 1 || sizes[i] == 2 || sizes[i] == 4)) t = sizes[i] == 1 ? "char" : sizes[i] == 2 ? "short" : "int";
+    else
+      throw InputError(fmt::format("{}: field '{}' has TYPE {} SIZE {}: supported are F 4, F 8, U/I 1, 2, 4", file,
+                                   fields[i], types[i], sizes[i]));
+    if (counts[i] < 1 || counts[i] > 4096)
+      throw InputError(fmt::format("{}: field '{}' has COUNT {} (expected 1 to 4096)", file, fields[i], counts[i]));
     for (std::size_t k = 0; k < counts[i]; ++k) {
       names.push_back(counts[i] == 1 ? fields[i] : fields[i] + "_" + std::to_string(k));
-      const std::string t = types[i] == "F" ? (sizes[i] == 8 ? "double" : "float")
-                          : types[i] == "U" ? (sizes[i] == 1 ? "uchar" : sizes[i] == 2 ? "ushort" : "uint")
-                                            : (sizes[i] == 1 ? "char" : sizes[i] == 2 ? "short" : "int");
       col_types.push_back(t);
     }
+  }
   const Columns c = find_columns(names, file);
   Cloud cloud;
   std::vector<double> v(names.size());
   if (encoding == "ascii") {
+    std::istringstream in(data.substr(body));
     for (std::size_t i = 0; i < points; ++i) {
       for (auto& x : v) {
         std::string tok;
         if (!(in >> tok)) throw InputError(fmt::format("{}: point {} is truncated", file, i + 1));
-        x = tok == "nan" || tok == "NaN" ? std::nan("") : std::strtod(tok.c_str(), nullptr);
+        if (!parse_number(tok, x)) throw InputError(fmt::format("{}: point {}: '{}' is not a number", file, i + 1, tok));
       }
       if (!Vec3(v[c.x], v[c.y], v[c.z]).allFinite()) continue;  // PCD marks missing points with NaN
       add_point(cloud, v, c, fmt::format("{}: point {}", file, i + 1));
@@ -192,12 +262,13 @@ Cloud read_pcd(const std::string& data, const std::string& file) {
   } else if (encoding == "binary") {
     std::size_t stride = 0;
     for (const auto& t : col_types) stride += type_size(t);
-    const std::size_t offset = std::size_t(in.tellg());
-    if (data.size() < offset + points * stride) throw InputError(file + ": truncated binary PCD data");
+    if (points > (data.size() - body) / stride)  // overflow-free: points * stride > bytes left
+      throw InputError(fmt::format("{}: truncated binary PCD data: {} points of {} bytes announced, {} bytes present",
+                                   file, points, stride, data.size() - body));
     for (std::size_t i = 0; i < points; ++i) {
       std::size_t at = 0;
       for (std::size_t k = 0; k < v.size(); ++k) {
-        v[k] = read_binary(data.data() + offset + i * stride + at, col_types[k]);
+        v[k] = read_binary(data.data() + body + i * stride + at, col_types[k]);
         at += type_size(col_types[k]);
       }
       if (!Vec3(v[c.x], v[c.y], v[c.z]).allFinite()) continue;
@@ -223,9 +294,8 @@ Cloud read_text(const std::string& data, const std::string& file) {
     std::vector<double> v;
     std::string tok;
     while (ls >> tok) {
-      char* end = nullptr;
-      const double x = std::strtod(tok.c_str(), &end);
-      if (!end || *end) {
+      double x = 0;
+      if (!parse_number(tok, x)) {
         if (cloud.points.empty() && v.empty()) { v.clear(); break; }  // a header line
         throw InputError(fmt::format("{}:{}: '{}' is not a number", file, n, tok));
       }
@@ -244,22 +314,66 @@ Cloud read_text(const std::string& data, const std::string& file) {
   return cloud;
 }
 
+// What a cloud must be to describe a surface: its points neither coincide nor lie on one line,
+// and it spans no more than a depth sensor sees. Coplanar points and duplicates are warnings.
+void check_shape(const Cloud& cloud, const std::string& file, std::vector<std::string>& warnings) {
+  const std::size_t n = cloud.size();
+  const double extent = bounding_box(cloud.points).extents().maxCoeff();
+  if (extent > kMaxCloudExtent)
+    throw InputError(fmt::format("{}: the cloud spans {:.6g} m: clouds are read in metres and a depth sensor sees a few "
+                                 "metres (at most {} m accepted); is the file in millimetres?", file, extent, kMaxCloudExtent));
+  if (extent <= 1e-9) throw InputError(fmt::format("{}: all {} points coincide: a cloud must span a surface", file, n));
+  // Spread along the principal axes (square roots of the covariance's eigenvalues, ascending).
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : cloud.points) mean += p;
+  mean /= double(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : cloud.points) cov += (p - mean) * (p - mean).transpose();
+  cov /= double(n);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+  const Vec3 spread = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  if (spread[1] <= kDegenerateSpread * spread[2])
+    throw InputError(fmt::format("{}: the {} points lie on one line (spread {:.3g} m across it, {:.3g} m along it): "
+                                 "a cloud must span a surface", file, n, spread[1], spread[2]));
+  if (spread[0] <= kDegenerateSpread * spread[2])
+    warnings.push_back(fmt::format("the {} points lie in one plane (thickness {:.3g} m, spread {:.3g} m): completion "
+                                   "has no depth to go on", n, spread[0], spread[2]));
+  std::vector<std::array<double, 3>> sorted(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = {cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()};
+  std::sort(sorted.begin(), sorted.end());
+  std::size_t duplicates = 0;
+  for (std::size_t i = 1; i < n; ++i) duplicates += sorted[i] == sorted[i - 1];
+  if (duplicates > 0)
+    warnings.push_back(fmt::format("{} of the {} points repeat an earlier point's position exactly", duplicates, n));
+}
+
 }  // namespace
 
-Cloud read_cloud(const fs::path& path) {
-  const std::string data = slurp(path);
-  const std::string file = path.string();
-  std::string ext = path.extension().string();
+Cloud parse_cloud(const std::string& bytes, const std::string& extension, const std::string& source,
+                  std::vector<std::string>* warnings) {
+  std::string ext = extension;
   for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
   Cloud cloud;
-  if (ext == ".ply") cloud = read_ply(data, file);
-  else if (ext == ".pcd") cloud = read_pcd(data, file);
-  else if (ext == ".txt" || ext == ".xyz" || ext == ".csv" || ext == ".pts") cloud = read_text(data, file);
-  else throw InputError(file + ": unsupported cloud format '" + ext + "' (expected .ply, .pcd, .txt, .xyz or .csv)");
-  if (cloud.points.empty()) throw InputError(file + ": the cloud has no points");
+  if (ext == ".ply") cloud = read_ply(bytes, source);
+  else if (ext == ".pcd") cloud = read_pcd(bytes, source);
+  else if (ext == ".txt" || ext == ".xyz" || ext == ".csv" || ext == ".pts") cloud = read_text(bytes, source);
+  else throw InputError(source + ": unsupported cloud format '" + ext + "' (expected .ply, .pcd, .txt, .xyz or .csv)");
+  if (cloud.points.empty()) throw InputError(source + ": the cloud has no points");
   // Keep normals only if every point has one.
   for (const Vec3& n : cloud.normals)
     if (n.isZero()) { cloud.normals.clear(); break; }
+  std::vector<std::string> found;
+  check_shape(cloud, source, found);
+  if (warnings) warnings->insert(warnings->end(), found.begin(), found.end());
+  return cloud;
+}
+
+Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings) {
+  const std::string data = slurp(path);
+  std::vector<std::string> found;
+  Cloud cloud = parse_cloud(data, path.extension().string(), path.string(), &found);
+  for (const auto& w : found) spdlog::warn("{}: {}", path.string(), w);
+  if (warnings) warnings->insert(warnings->end(), found.begin(), found.end());
   return cloud;
 }
 

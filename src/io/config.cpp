@@ -1,5 +1,6 @@
 // Strict YAML configuration: every key read is documented and marked; keys nobody read, wrong
 // types and bad values are InputErrors with file:line:column.
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <fmt/format.h>
@@ -61,6 +62,63 @@ std::string format_mark(const std::string& source, const YAML::Mark& m) {
   return fmt::format("{}:{}:{}", source, m.line + 1, m.column + 1);
 }
 
+// Checks YAML's event stream (linear in the text: aliases are not expanded) for what yaml-cpp's
+// node API accepts silently: a key given twice in one mapping (the node API returns the first and
+// drops the second), keys that are not plain scalars, and a second document ('---') that Load
+// would ignore.
+class StructureCheck : public YAML::EventHandler {
+ public:
+  explicit StructureCheck(const std::string& source) : source_(source) {}
+  int documents = 0;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents > 1)
+      throw InputError(fmt::format("{}: a second YAML document ('---'): a configuration is one document",
+                                   format_mark(source_, mark)));
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, nullptr, "an alias (*name)"); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& text) override {
+    value(mark, &text);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    value(mark, nullptr, "a list");
+    stack_.push_back({false, true, {}});
+  }
+  void OnSequenceEnd() override { stack_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    value(mark, nullptr, "a mapping");
+    stack_.push_back({true, true, {}});
+  }
+  void OnMapEnd() override { stack_.pop_back(); }
+
+ private:
+  struct Frame {
+    bool map;
+    bool expect_key;
+    std::map<std::string, YAML::Mark> keys;
+  };
+  // One node at `mark`: a key or a value of the innermost mapping, or a list item.
+  void value(const YAML::Mark& mark, const std::string* scalar, const char* what = "an empty key") {
+    if (stack_.empty() || !stack_.back().map) return;
+    Frame& f = stack_.back();
+    if (!f.expect_key) {
+      f.expect_key = true;
+      return;
+    }
+    if (!scalar)
+      throw InputError(fmt::format("{}: a key must be a plain name, found {}", format_mark(source_, mark), what));
+    const auto [it, fresh] = f.keys.emplace(*scalar, mark);
+    if (!fresh)
+      throw InputError(fmt::format("{}: key '{}' appears twice in one mapping (first at line {})",
+                                   format_mark(source_, mark), *scalar, it->second.line + 1));
+    f.expect_key = false;
+  }
+  const std::string& source_;
+  std::vector<Frame> stack_;
+};
+
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Null: return "nothing";
@@ -86,8 +144,13 @@ ConfigSection ConfigSection::load_string(const std::string& text, const std::str
   state->source = source;
   state->text = text;
   try {
+    std::istringstream events(text);
+    YAML::Parser parser(events);
+    StructureCheck check(source);
+    while (parser.HandleNextDocument(check)) {
+    }
     state->root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
+  } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}: YAML syntax error: {}", format_mark(source, e.mark), e.msg));
   }
   if (state->root.IsNull()) throw InputError(source + ": the configuration is empty");

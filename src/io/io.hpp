@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/core.hpp"
@@ -51,16 +52,43 @@ struct NormalizedMesh {
   std::vector<std::string> warnings;    ///< valid but unusual input, for the log and the record
 };
 
+/// What the structural pre-check (check_mesh_file) found in a mesh file.
+struct MeshFileCheck {
+  std::string format;          ///< "ply ascii", "ply binary_little_endian", "obj", "stl binary", "off", ...; "" = not checked
+  std::size_t vertices = 0;    ///< as the file declares them
+  std::size_t faces = 0;       ///< polygons as written
+  Mesh geometry;               ///< fan-triangulated file coordinates, only when asked for (keep_geometry)
+};
+
+/// True for the formats check_mesh_file parses: .ply, .obj, .stl, .off (any case).
+bool mesh_format_is_checked(const std::string& extension);
+
+/// Structural pre-check of a mesh file's bytes before assimp sees them (CONVENTIONS §6): Debian's
+/// assimp 5.2.5 crashes, aborts or loops forever on malformed PLY files and silently clamps bad
+/// OBJ/OFF indices. PLY (ascii and binary, either byte order), OBJ, STL (ascii and binary) and OFF
+/// are parsed completely: header, every count against the bytes present, every number, every
+/// face index against the vertex count. Loops are bounded by the bytes present, never by counts
+/// the file announces. Other extensions are not checked (format ""). Throws InputError naming
+/// `source` (and the line, for text) at the first problem.
+MeshFileCheck check_mesh_file(std::string_view bytes, const std::string& extension, const std::string& source,
+                              bool keep_geometry = false);
+
 /// Reads any format assimp supports (OBJ, STL, PLY, DAE, glTF/GLB, OFF, ...), flattens the
-/// scene graph, triangulates. Throws InputError naming `path` when it is missing, not a regular
-/// file, empty, unsupported, or holds no triangles, and on NaN/Inf coordinates.
+/// scene graph, triangulates. PLY, OBJ, STL and OFF pass check_mesh_file first. Throws InputError
+/// naming `path` when it is missing, not a regular file, empty, unsupported, malformed, or holds
+/// no triangles, and on NaN/Inf coordinates.
 Mesh import_mesh(const fs::path& path);
 
 /// Welds, removes degenerate faces, resolves units and up axis, rests on z = 0 and centres in
 /// x-y. Throws InputError (naming `source` as the input) when nothing is left or the size is
-/// absurd (largest extent under 2 mm or over 5 m after unit conversion).
+/// absurd (largest extent under 2 mm or over 5 m after unit conversion). A closed, consistently
+/// oriented mesh whose faces point inward (negative volume) is turned outward. Warnings: unit
+/// guesses, zero-area and collapsed faces, non-manifold and misoriented edges, inward faces
+/// turned, more than kLargeMeshFaces faces.
 NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,
                               const std::string& format_hint = "");
+/// Face count above which normalize_mesh warns that ray casting and evaluation will be slow.
+inline constexpr std::size_t kLargeMeshFaces = 1'000'000;
 
 /// import_mesh + normalize_mesh.
 NormalizedMesh load_mesh(const fs::path& path, const MeshImportOptions& options);
@@ -77,8 +105,19 @@ void write_obj(const Mesh& mesh, const fs::path& path);
 /// double), PCD (ascii or binary; fields x y z [normal_x normal_y normal_z]) or text ("x y z [nx ny
 /// nz]" per line, '#' comments; .txt .xyz .csv with commas or spaces). Normals are kept only when
 /// every point has them. InputError naming the file (and line for text) on bad content, NaN/Inf,
-/// or an empty cloud.
-Cloud read_cloud(const fs::path& path);
+/// an empty cloud, and on clouds that cannot be a view of a surface: all points coinciding, all
+/// on one line, or spanning more than kMaxCloudExtent (a file in millimetres). Warnings (logged,
+/// and appended to `warnings` when given): coplanar points, duplicate points.
+Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings = nullptr);
+/// read_cloud on bytes in memory; `extension` (".ply", ".pcd", ".txt", ...) picks the format and
+/// `source` names the input in errors. Warnings are appended to `warnings`, not logged.
+Cloud parse_cloud(const std::string& bytes, const std::string& extension, const std::string& source,
+                  std::vector<std::string>* warnings = nullptr);
+/// Largest extent of a cloud, metres: a depth sensor sees a few metres (Kinect v1: 0.5-4 m).
+inline constexpr double kMaxCloudExtent = 10.0;
+/// A cloud whose spread across its main direction (second principal axis) is at most this
+/// fraction of the spread along it is a line (refused); across its plane (third axis), a plane (warned).
+inline constexpr double kDegenerateSpread = 1e-4;
 /// Binary little-endian PLY: float x y z, and nx ny nz when the cloud has normals.
 void write_cloud_ply(const Cloud& cloud, const fs::path& path);
 /// Binary little-endian PLY mesh: float x y z vertices, uchar-counted int triangle lists.

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "io/io.hpp"
 
@@ -91,6 +92,15 @@ Mesh import_mesh(const fs::path& path) {
   if (ext.empty() || !importer.IsExtensionSupported(ext))
     throw InputError(name + ": unsupported mesh format '" + ext +
                      "' (expected one assimp reads: .obj .stl .ply .dae .gltf .glb .off ...)");
+  // Untrusted bytes never reach assimp unchecked where its readers are known to crash or hang:
+  // the pre-check parses the whole file first (mesh_check.cpp, CONVENTIONS §6).
+  if (mesh_format_is_checked(ext)) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in) throw InputError(name + ": cannot read the mesh file");
+    (void)check_mesh_file(bytes.str(), ext, name);
+  }
   // PreTransformVertices is not used: it drops node transforms of some formats' cameras and
   // lights; the scene graph is flattened below instead.
   const aiScene* scene = importer.ReadFile(
@@ -178,6 +188,22 @@ NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const
   const MeshTopology topo = mesh_topology(out.mesh);
   if (topo.non_manifold_edges > 0)
     out.warnings.push_back(std::to_string(topo.non_manifold_edges) + " non-manifold edges");
+  if (topo.misoriented_edges > 0)
+    out.warnings.push_back(std::to_string(topo.misoriented_edges) +
+                           " edges whose two faces disagree in orientation");
+  // A closed, consistently oriented surface with negative volume has every face pointing inward
+  // (a mirrored export): turn them outward, as Mesh promises, so that volumes and normals hold.
+  if (topo.watertight() && topo.oriented()) {
+    const double volume = signed_volume(out.mesh);
+    if (volume < 0.0) {
+      for (auto& f : out.mesh.faces) std::swap(f[1], f[2]);
+      out.warnings.push_back("faces pointed inward (volume " + std::to_string(volume * 1e6) +
+                             " ml); their orientation was reversed");
+    }
+  }
+  if (out.mesh.faces.size() > kLargeMeshFaces)
+    out.warnings.push_back("large mesh: " + std::to_string(out.mesh.faces.size()) + " faces (more than " +
+                           std::to_string(kLargeMeshFaces) + "): ray casting and evaluation will be slow");
   return out;
 }
 

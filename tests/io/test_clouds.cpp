@@ -31,7 +31,7 @@ std::string error_of(const fs::path& p) {
 TEST(Clouds, BinaryPlyRoundTripKeepsPointsAndNormals) {
   Cloud c;
   for (int i = 0; i < 50; ++i) {
-    c.points.emplace_back(0.01 * i, -0.02 * i, 0.5);
+    c.points.emplace_back(0.01 * i, -0.02 * (i % 7), 0.5 + 0.001 * (i % 3));
     c.normals.push_back(Vec3(1, i, 2).normalized());
   }
   io::write_cloud_ply(c, dir() / "roundtrip.ply");
@@ -45,27 +45,28 @@ TEST(Clouds, BinaryPlyRoundTripKeepsPointsAndNormals) {
 }
 
 TEST(Clouds, AsciiPlyPcdAndTextReadTheSamePoints) {
-  const std::string pts = "0.1 0.2 0.3\n0.4 0.5 0.6\n0.7 0.8 0.9\n";
+  // Three points that span a plane (read_cloud refuses clouds on one line).
+  const std::string pts = "0.1 0.2 0.3\n0.4 0.5 0.6\n0.7 0.8 0.95\n";
   const auto ply = io::read_cloud(write("a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                                  "property float y\nproperty float z\nend_header\n" + pts));
   const auto pcd = io::read_cloud(write("a.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
                                                  "COUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n" + pts));
   const auto txt = io::read_cloud(write("a.txt", "# x y z\n" + pts));
-  const auto csv = io::read_cloud(write("a.csv", "x,y,z\n0.1,0.2,0.3\n0.4,0.5,0.6\n0.7,0.8,0.9\n"));
+  const auto csv = io::read_cloud(write("a.csv", "x,y,z\n0.1,0.2,0.3\n0.4,0.5,0.6\n0.7,0.8,0.95\n"));
   for (const Cloud* c : {&ply, &pcd, &txt, &csv}) {
     ASSERT_EQ(c->size(), 3u);
-    EXPECT_NEAR((c->points[2] - Vec3(0.7, 0.8, 0.9)).norm(), 0.0, 1e-6);
+    EXPECT_NEAR((c->points[2] - Vec3(0.7, 0.8, 0.95)).norm(), 0.0, 1e-6);
     EXPECT_FALSE(c->has_normals());
   }
 }
 
 TEST(Clouds, BinaryPcdWithNormalsAndNanPointsSkipped) {
   std::string data = "VERSION 0.7\nFIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\nTYPE F F F F F F\n"
-                     "COUNT 1 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
-  const float rows[2][6] = {{1, 2, 3, 0, 0, 1}, {std::nanf(""), 0, 0, 0, 0, 1}};
+                     "COUNT 1 1 1 1 1 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA binary\n";
+  const float rows[4][6] = {{1, 2, 3, 0, 0, 1}, {std::nanf(""), 0, 0, 0, 0, 1}, {1.1f, 2, 3, 0, 0, 1}, {1, 2.1f, 3, 0, 0, 1}};
   data.append(reinterpret_cast<const char*>(rows), sizeof rows);
   const Cloud c = io::read_cloud(write("b.pcd", data));
-  ASSERT_EQ(c.size(), 1u);  // PCD marks missing points with NaN
+  ASSERT_EQ(c.size(), 3u);  // PCD marks missing points with NaN
   EXPECT_TRUE(c.has_normals());
   EXPECT_NEAR(c.normals[0].z(), 1.0, 1e-12);
 }

@@ -80,3 +80,19 @@ TEST(Config, KeepsItsTextForTheEcho) {
   const std::string yaml = "a: 1\nb: \"2\"\nc: [x, true]\n";
   EXPECT_EQ(io::ConfigSection::load_string(yaml, "t.yaml").text(), yaml);
 }
+
+TEST(Config, DuplicateKeysSecondDocumentsAndComplexKeysAreRefused) {
+  // yaml-cpp's node API keeps the first of two equal keys and drops the second without a word.
+  std::string msg = error_of([] { io::ConfigSection::load_string("seed: 1\nsensor: {fx: 1}\nseed: 2\n", "t.yaml"); });
+  EXPECT_NE(msg.find("t.yaml:3:1: key 'seed' appears twice in one mapping (first at line 1)"), std::string::npos) << msg;
+  msg = error_of([] { io::ConfigSection::load_string("a:\n  b: 1\n  c: 2\n  b: 3\n", "t.yaml"); });
+  EXPECT_NE(msg.find("t.yaml:4:3: key 'b'"), std::string::npos) << msg;
+  // The same key in two list items, or in two mappings, is not a duplicate.
+  EXPECT_NO_THROW(io::ConfigSection::load_string("l: [{name: a}, {name: b}]\nm: {name: c}\n", "t.yaml"));
+  msg = error_of([] { io::ConfigSection::load_string("a: 1\n---\nb: 2\n", "t.yaml"); });
+  EXPECT_NE(msg.find("t.yaml:2:1: a second YAML document"), std::string::npos) << msg;
+  msg = error_of([] { io::ConfigSection::load_string("[a, b]: 1\n", "t.yaml"); });
+  EXPECT_NE(msg.find("a key must be a plain name, found a list"), std::string::npos) << msg;
+  // Aliases are values, not keys; an alias as a value is fine.
+  EXPECT_NO_THROW(io::ConfigSection::load_string("a: &x [1, 2]\nb: *x\n", "t.yaml"));
+}

@@ -1,0 +1,3 @@
+# A mapping used as a key.
+experiment: dataset
+{a: 1}: 2

@@ -1,0 +1,7 @@
+# eps_min above eps_max: each value is in range, the pair is not; the fit fails in every trial.
+experiment: table1
+objects: [soda_can]
+locations: [C3]
+superquadric:
+  eps_min: 1.5
+  eps_max: 0.5

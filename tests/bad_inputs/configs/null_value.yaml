@@ -1,0 +1,3 @@
+# A key without a value.
+experiment: dataset
+seed:

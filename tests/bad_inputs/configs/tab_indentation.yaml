@@ -1,0 +1,4 @@
+# YAML forbids tabs in indentation.
+experiment: dataset
+measure:
+	width_directions: 8

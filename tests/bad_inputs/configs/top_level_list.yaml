@@ -1,0 +1,3 @@
+# A list where a mapping of keys is expected.
+- experiment: dataset
+- objects: [soda_can]

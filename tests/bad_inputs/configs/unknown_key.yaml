@@ -1,0 +1,4 @@
+# A misspelt key: seed.
+experiment: dataset
+objects: [soda_can]
+sede: 3

@@ -1,0 +1,3 @@
+# The household dataset has no teapot.
+experiment: dataset
+objects: [household/teapot]

@@ -1,0 +1,4 @@
+# seed must be an integer.
+experiment: dataset
+objects: [soda_can]
+seed: many
