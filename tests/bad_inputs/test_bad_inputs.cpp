@@ -451,7 +451,9 @@ TEST(Manifest, CoversTheIssueAndEveryCommittedFile) {
 }
 
 // What raw assimp does with `path` in a child process: crash, hang, accepts or error.
-std::string raw_assimp(const fs::path& path, const fs::path& log) {
+// `seconds`: how long before the import counts as hung (a loaded CI machine may need a while for the
+// 2-million-face mesh; a case recorded as hanging only needs to outlast a normal import).
+std::string raw_assimp(const fs::path& path, const fs::path& log, unsigned seconds) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     // Default dispositions, so that a crash shows as the signal; in the sanitizer build ASan may
@@ -459,7 +461,7 @@ std::string raw_assimp(const fs::path& path, const fs::path& log) {
     for (int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGALRM}) ::signal(s, SIG_DFL);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) ::dup2(fd, 2);
-    ::alarm(5);  // these files take milliseconds; a hang is a hang
+    ::alarm(seconds);
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                                                 aiProcess_SortByPType | aiProcess_ValidateDataStructure);
@@ -479,7 +481,7 @@ TEST(Isolation, RawAssimpOutcomeIsAsRecorded) {
     if (c.kind != "mesh" || c.assimp.empty()) continue;
     const fs::path dir = scratch(c.name + "_raw");
     const fs::path input = input_of(c, dir);
-    EXPECT_EQ(raw_assimp(input, dir / "assimp.log"), c.assimp)
+    EXPECT_EQ(raw_assimp(input, dir / "assimp.log", c.assimp == "hang" ? 5 : 120), c.assimp)
         << c.name << ": Debian's assimp no longer behaves as MANIFEST.yaml records (library changed?)";
     if (c.assimp == "crash" || c.assimp == "hang") {
       ++dangerous;
