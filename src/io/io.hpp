@@ -74,10 +74,14 @@ MeshFileCheck check_mesh_file(std::string_view bytes, const std::string& extensi
                               bool keep_geometry = false);
 
 /// Reads any format assimp supports (OBJ, STL, PLY, DAE, glTF/GLB, OFF, ...), flattens the
-/// scene graph, triangulates. PLY, OBJ, STL and OFF pass check_mesh_file first. Throws InputError
-/// naming `path` when it is missing, not a regular file, empty, unsupported, malformed, or holds
-/// no triangles, and on NaN/Inf coordinates.
+/// scene graph, triangulates. PLY, OBJ, STL and OFF go through import_mesh_bytes. Throws
+/// InputError naming `path` when it is missing, not a regular file, empty, unsupported, malformed,
+/// or holds no triangles, and on NaN/Inf coordinates.
 Mesh import_mesh(const fs::path& path);
+/// import_mesh of a pre-checked format (.ply .obj .stl .off) from its bytes: check_mesh_file, then
+/// assimp on those bytes with no file system at all (an OBJ's 'mtllib' material libraries are
+/// not read: geometry only). `source` names the input in errors.
+Mesh import_mesh_bytes(std::string bytes, const std::string& extension, const std::string& source);
 
 /// Welds, removes degenerate faces, resolves units and up axis, rests on z = 0 and centres in
 /// x-y. Throws InputError (naming `source` as the input) when nothing is left or the size is

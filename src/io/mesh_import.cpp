@@ -1,4 +1,5 @@
 // Mesh import through assimp and normalization into the object frame (DESIGN §4).
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -37,6 +38,42 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
     }
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], T, out);
+}
+
+// The file system assimp sees while it reads pre-checked bytes from memory: none. Those formats
+// need no second file, and an OBJ's material libraries are not symgrasp's business: assimp
+// 5.2.5's MTL parser crashes (SIGSEGV) on a texture line before the first 'newmtl' (found by
+// fuzz/fuzz_mesh.cpp), so no .mtl file ever reaches it.
+class NoFiles : public Assimp::DefaultIOSystem {
+ public:
+  bool Exists(const char*) const override { return false; }
+  Assimp::IOStream* Open(const char*, const char* = "rb") override { return nullptr; }
+};
+
+// 'mtllib' statements turned into comments, in place (same length: line numbers stay).
+void drop_material_libraries(std::string& obj) {
+  std::size_t pos = 0;
+  while (pos < obj.size()) {
+    std::size_t start = pos;
+    while (start < obj.size() && (obj[start] == ' ' || obj[start] == '\t')) ++start;
+    if (obj.compare(start, 6, "mtllib") == 0) obj[start] = '#';
+    const std::size_t end = obj.find('\n', pos);
+    pos = end == std::string::npos ? obj.size() : end + 1;
+  }
+}
+
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                                  aiProcess_ValidateDataStructure;
+
+Mesh mesh_of_scene(const aiScene* scene, const Assimp::Importer& importer, const std::string& name) {
+  if (!scene || !scene->mRootNode)
+    throw InputError(name + ": assimp could not read the mesh: " + importer.GetErrorString());
+  Mesh mesh;
+  collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
+  if (mesh.faces.empty()) throw InputError(name + ": the file holds no triangles");
+  for (const Vec3& v : mesh.vertices)
+    if (!v.allFinite()) throw InputError(name + ": vertex coordinates include NaN or Inf");
+  return mesh;
 }
 
 // Rotation taking the file's up axis to +z (a proper rotation, so orientation is kept).
@@ -81,6 +118,20 @@ std::string to_string(LengthUnit unit) {
   return "?";
 }
 
+Mesh import_mesh_bytes(std::string bytes, const std::string& extension, const std::string& source) {
+  const std::string ext = lower(extension);
+  if (!mesh_format_is_checked(ext))
+    throw std::logic_error("import_mesh_bytes: " + ext + " is not a pre-checked format");
+  (void)check_mesh_file(bytes, ext, source);
+  if (ext == ".obj") drop_material_libraries(bytes);
+  Assimp::Importer importer;
+  importer.SetIOHandler(new NoFiles);  // the importer owns it
+  // PreTransformVertices is not used: it drops node transforms of some formats' cameras and
+  // lights; the scene graph is flattened instead (collect).
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, ext.c_str() + 1);
+  return mesh_of_scene(scene, importer, source);
+}
+
 Mesh import_mesh(const fs::path& path) {
   const std::string name = path.string();
   std::error_code ec;
@@ -93,27 +144,16 @@ Mesh import_mesh(const fs::path& path) {
     throw InputError(name + ": unsupported mesh format '" + ext +
                      "' (expected one assimp reads: .obj .stl .ply .dae .gltf .glb .off ...)");
   // Untrusted bytes never reach assimp unchecked where its readers are known to crash or hang:
-  // the pre-check parses the whole file first (mesh_check.cpp, CONVENTIONS §6).
+  // the pre-check parses the whole file, and assimp reads those same bytes (CONVENTIONS §6).
   if (mesh_format_is_checked(ext)) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream bytes;
     bytes << in.rdbuf();
     if (!in) throw InputError(name + ": cannot read the mesh file");
-    (void)check_mesh_file(bytes.str(), ext, name);
+    return import_mesh_bytes(std::move(bytes).str(), ext, name);
   }
-  // PreTransformVertices is not used: it drops node transforms of some formats' cameras and
-  // lights; the scene graph is flattened below instead.
-  const aiScene* scene = importer.ReadFile(
-      path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                         aiProcess_ValidateDataStructure);
-  if (!scene || !scene->mRootNode)
-    throw InputError(name + ": assimp could not read the mesh: " + importer.GetErrorString());
-  Mesh mesh;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
-  if (mesh.faces.empty()) throw InputError(name + ": the file holds no triangles");
-  for (const Vec3& v : mesh.vertices)
-    if (!v.allFinite()) throw InputError(name + ": vertex coordinates include NaN or Inf");
-  return mesh;
+  // Other formats (glTF with its buffers, Collada, ...) are read by assimp from the file system.
+  return mesh_of_scene(importer.ReadFile(path.string(), kImportFlags), importer, name);
 }
 
 NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,

@@ -492,6 +492,20 @@ TEST(Isolation, RawAssimpOutcomeIsAsRecorded) {
   EXPECT_GE(dangerous, 4);  // the corpus really exercises the isolation
 }
 
+// An OBJ's material library is a second untrusted file: assimp 5.2.5's MTL parser crashes on a
+// texture line before the first 'newmtl' (found by fuzz_mesh). import_mesh never lets assimp open
+// it: the geometry loads, materials are not symgrasp's business.
+TEST(Isolation, ObjMaterialLibraryIsNeverOpened) {
+  const fs::path dir = scratch("mtl");
+  write_bytes(dir / "tetra.obj", "mtllib hostile.mtl\nusemtl skin\nv 0 0 0\nv 0.02 0 0\nv 0 0.03 0\nv 0 0 0.04\n"
+                                 "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  write_bytes(dir / "hostile.mtl", "map_Kd skin.png\nnewmtl skin\nKd 1 0 0\n");
+  EXPECT_EQ(raw_assimp(dir / "tetra.obj", dir / "assimp.log", 120), "crash") << "assimp no longer crashes on this MTL";
+  const Mesh m = io::import_mesh(dir / "tetra.obj");
+  EXPECT_EQ(m.faces.size(), 4u);
+  EXPECT_NEAR(signed_volume(m), 0.02 * 0.03 * 0.04 / 6, 1e-12);
+}
+
 // A batch run with a crashing mesh among good ones ends with exit 2 naming that file, not with the
 // importer's signal, whichever thread loads it.
 TEST(Isolation, CrashingMeshDoesNotTakeDownABatchRun) {
