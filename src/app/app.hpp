@@ -176,6 +176,7 @@ class ObjectResolver {
  private:
   const std::vector<io::ObjectSpec>& dataset(const std::string& name) const;
   io::DatasetPaths paths_;
+  std::string ycb_origin_;  ///< which setting chose paths_.ycb_folder, for errors
   std::string default_dataset_;
   mutable std::map<std::string, std::vector<io::ObjectSpec>> cache_;
 };

@@ -1,6 +1,8 @@
 // Config readers of the completion pipelines, shared by the experiments that complete shapes.
 #include "app/completion_config.hpp"
 
+#include <fmt/format.h>
+
 namespace symgrasp::app {
 
 completion::SymmetryOptions read_symmetry(const io::ConfigSection& config) {
@@ -23,6 +25,8 @@ completion::SuperquadricOptions read_superquadric(const io::ConfigSection& confi
   completion::SuperquadricOptions o = defaults;
   o.eps_min = s.number("eps_min", o.eps_min, "lower bound of e1 and e2", 0.01, 2.0);
   o.eps_max = s.number("eps_max", o.eps_max, "upper bound of e1 and e2 (below 2: convex)", 0.01, 1.99);
+  if (o.eps_min > o.eps_max)
+    s.fail("eps_min", fmt::format("is {} but eps_max is {}: expected eps_min <= eps_max", o.eps_min, o.eps_max));
   o.size_min = s.number("size_min", o.size_min, "lower bound of every half-axis, m", 1e-4, 1.0);
   size_max_factor = s.number("size_max_factor", 1.5, "upper bound of every half-axis: this times the largest "
                              "extent of the observed (unmirrored) cloud", 0.1, 100.0);

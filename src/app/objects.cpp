@@ -1,4 +1,5 @@
 // Resolving a config's `objects` list against the datasets.
+#include <cstdlib>
 #include <fmt/format.h>
 
 #include "app/app.hpp"
@@ -44,16 +45,33 @@ ObjectResolver::ObjectResolver(const io::ConfigSection& config, const std::optio
   const io::ConfigSection ds = config.section("datasets", "where the datasets live");
   if (ds.has("household")) paths_.household_manifest = ds.file_path("household", "", "household dataset manifest");
   else (void)ds.file_path("household", "", "household dataset manifest (default datasets/household.yaml)");
-  if (ds.has("ycb")) paths_.ycb_folder = ds.file_path("ycb", "", "folder holding MANIFEST.yaml");
-  else (void)ds.file_path("ycb", "", "folder holding MANIFEST.yaml (default $SYMGRASP_MESHES, else ../shared/meshes)");
-  if (meshes) paths_.ycb_folder = *meshes;
+  const char* env = std::getenv("SYMGRASP_MESHES");
+  ycb_origin_ = env && *env ? "from $SYMGRASP_MESHES" : "the default, ../shared/meshes beside the checkout";
+  if (ds.has("ycb")) {
+    paths_.ycb_folder = ds.file_path("ycb", "", "folder holding MANIFEST.yaml");
+    ycb_origin_ = fmt::format("from key 'datasets.ycb' at {}", ds.location("ycb"));
+  } else {
+    (void)ds.file_path("ycb", "", "folder holding MANIFEST.yaml (default $SYMGRASP_MESHES, else ../shared/meshes)");
+  }
+  if (meshes) {
+    paths_.ycb_folder = *meshes;
+    ycb_origin_ = "from --meshes";
+  }
   default_dataset_ = config.string("dataset", "household", "dataset of objects named without a dataset/ prefix",
                                    {"household", "ycb"});
 }
 
 const std::vector<io::ObjectSpec>& ObjectResolver::dataset(const std::string& name) const {
   auto it = cache_.find(name);
-  if (it == cache_.end()) it = cache_.emplace(name, dataset_objects(name, paths_)).first;
+  if (it == cache_.end()) {
+    try {
+      it = cache_.emplace(name, dataset_objects(name, paths_)).first;
+    } catch (const InputError& e) {
+      if (name != "ycb") throw;
+      // Say which setting chose the folder: the config key, --meshes, the environment or the default.
+      throw InputError(fmt::format("{} (dataset 'ycb' folder {}, {})", e.what(), paths_.ycb_folder.string(), ycb_origin_));
+    }
+  }
   return it->second;
 }
 

@@ -118,7 +118,7 @@ cases:
   - {name: config_missing_household_manifest, kind: config, file: configs/missing_household_manifest.yaml, expect: exit2,
      message: "nowhere/household.yaml: configuration file not found"}
   - {name: config_missing_ycb_folder, kind: config, file: configs/missing_ycb_folder.yaml, expect: exit2,
-     message: "YCB manifest not found", names: "configs/nowhere/MANIFEST.yaml"}
+     message: "from key 'datasets.ycb' at", names: "configs/nowhere/MANIFEST.yaml"}
   - {name: config_empty, kind: config, file: configs/empty.yaml, expect: exit2, message: "the configuration is empty"}
   - {name: config_yaml_syntax_error, kind: config, file: configs/yaml_syntax_error.yaml, expect: exit2,
      message: "YAML syntax error"}
@@ -141,9 +141,9 @@ cases:
      message: "unknown table location 'Z9'"}
   - {name: config_unknown_object, kind: config, file: configs/unknown_object.yaml, expect: exit2, key: "objects[0]",
      message: "no object 'teapot'"}
-  - {name: config_inverted_eps_bounds, kind: config, file: configs/inverted_eps_bounds.yaml, expect: failed_row,
-     message: "eps_min < eps_max",
-     note: "each key is in range, the pair is not: no reader checks the pair (src/app), the fit refuses it in every trial"}
+  - {name: config_inverted_eps_bounds, kind: config, file: configs/inverted_eps_bounds.yaml, expect: exit2,
+     key: superquadric.eps_min, message: "expected eps_min <= eps_max",
+     note: "each key is in range, the pair is not: the config reader refuses the pair before any trial runs"}
   - {name: config_perception_too_strict, kind: config, file: configs/perception_too_strict.yaml, expect: failed_row,
      message: "perception found no cluster"}
 

@@ -1,4 +1,4 @@
-# eps_min above eps_max: each value is in range, the pair is not; the fit fails in every trial.
+# eps_min above eps_max: each value is in range, the pair is not; bench refuses the config (exit 2).
 experiment: table1
 objects: [soda_can]
 locations: [C3]
