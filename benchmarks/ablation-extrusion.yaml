@@ -1,6 +1,6 @@
 # Ablation of the rotational extrusion pipeline on the tall embedded solids of revolution: the
 # grid energy (eq. 3) against the exact kernel density, grid sizes 5/10/20/30, with and without
-# the hill climbing (RANSAC axis alone), Poisson against lathe meshes; one table of error and time
+# the hill climbing (RANSAC axis alone), with and without the table-normal start, Poisson against lathe meshes; one table of error and time
 # (accuracy.md), the same cuts and frames for every variant.
 name: ablation-extrusion
 experiment: accuracy
@@ -10,6 +10,8 @@ locations: [C3]
 trials: 4
 cut:
   output_points: 4000
+perception:
+  normal_neighbours: 120   # as benchmarks/accuracy.yaml
 accuracy:
   views: [cut, kinect]
   methods: [extrusion, visible-only]
@@ -19,5 +21,6 @@ accuracy:
     - {name: grid10, grid_cells: 10}
     - {name: grid5, grid_cells: 5}
     - {name: kde, energy: kde}
-    - {name: ransac-only, max_evaluations: 0}
+    - {name: ransac-only, max_evaluations: 0, table_start: false}
+    - {name: no-table-start, table_start: false}
     - {name: grid30-poisson, mesh: poisson}

@@ -67,10 +67,13 @@ Json extrusion_method(const View& view, const CompleteOptions&, const fs::path& 
   params["points"] = view.cloud.size();
   completion::LinearOptions linear;
   linear.table = view.table;
+  // The object stands on the plane below it (--up), as for the linear extrusion: walls continue
+  // down to it and the upright axis is tried (RotationalOptions::table, table_start).
+  completion::RotationalOptions rotational;
+  rotational.table = view.table;
   RandomStream rng(StreamKey{1, "complete", "cloud", "-", 0, "extrusion"});
   Stopwatch clock;
-  const completion::ExtrusionChoice choice =
-      completion::choose_extrusion(view.cloud, completion::RotationalOptions{}, linear, {}, rng);
+  const completion::ExtrusionChoice choice = completion::choose_extrusion(view.cloud, rotational, linear, {}, rng);
   params["analysis_ms"] = clock.elapsed_ms();
   params["kind"] = choice.kind;
   params["rotational_score"] = choice.rotational_score;

@@ -47,6 +47,10 @@ void read_extrusion(const io::ConfigSection& config, completion::RotationalOptio
   ro.energy = e.string("energy", ro.energy, "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"});
   ro.hill_climbing.max_evaluations = int(e.integer("max_evaluations", ro.hill_climbing.max_evaluations,
       "energy evaluations of the hill climbing (0: the RANSAC axis alone)", 0, 10000000));
+  ro.table_start = e.boolean("table_start", ro.table_start, "with a known table, also refine from the table normal "
+                             "and keep the axis that explains more normals (the upright one within table_start_margin)");
+  ro.table_start_margin = e.number("table_start_margin", ro.table_start_margin,
+      "share of normals by which the other axis must beat the upright one", 0.0, 1.0);
   choice.min_explained = e.number("min_explained", choice.min_explained,
       "a kind of extrusion must explain this share of the normals", 0.0, 1.0);
   choice.rotational_margin = e.number("rotational_margin", choice.rotational_margin,

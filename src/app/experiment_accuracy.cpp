@@ -24,7 +24,7 @@ const std::vector<std::string> kColumns{
     "object", "location", "trial", "view", "method", "kind", "points", "completed_points", "axis_angle_deg",
     "axis_offset_mm", "accuracy_mm", "accuracy_median_mm", "accuracy_p95_mm", "completeness_mm", "chamfer_l1_mm",
     "fscore_2mm", "fscore_5mm", "analysis_ms", "mesh_ms", "mesh_accuracy_mm", "mesh_completeness_mm",
-    "evaluations", "rotational_score", "linear_score", "mesh_error"};
+    "evaluations", "axis_start", "explained_ransac_start", "explained_table_start", "rotational_score", "linear_score", "mesh_error"};
 
 /// One configuration of the extrusion pipeline; several of them make an ablation.
 struct ExtrusionVariant {
@@ -197,6 +197,11 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   const Line axis = rotational ? choice.rotational.axis
                                : Line{choice.linear.world_T_profile.translation(), choice.linear.axis};
   r.set("evaluations", rotational ? choice.rotational.evaluations : 0);
+  if (rotational) r.set("axis_start", choice.rotational.start);
+  if (rotational && !std::isnan(choice.rotational.table_start_explained)) {
+    r.set("explained_ransac_start", choice.rotational.ransac_start_explained);
+    r.set("explained_table_start", choice.rotational.table_start_explained);
+  }
   r.set("completed_points", choice.completed.size());
   if (o.true_axis) {
     const double cos_angle = std::min(1.0, std::abs(axis.direction.normalized().dot(o.true_axis->direction)));
@@ -365,8 +370,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   // Ablation: named variants of the extrusion settings, each reported as its own method.
   const ExtrusionVariant base{"extrusion", ro, s.mesh};
   for (const auto& item : a.list("ablation", "named variants of the extrusion pipeline: {name, energy, grid_cells, "
-                                 "max_evaluations, mesh}; each replaces the method `extrusion`")) {
-    if (item.scalar()) item.fail("", "expected a mapping {name, energy, grid_cells, max_evaluations, mesh}");
+                                 "max_evaluations, table_start, mesh}; each replaces the method `extrusion`")) {
+    if (item.scalar()) item.fail("", "expected a mapping {name, energy, grid_cells, max_evaluations, table_start, mesh}");
     ExtrusionVariant v = base;
     v.name = item.required_string("name", "the variant's name in the tables");
     if (v.name == "visible-only") item.fail("name", "'visible-only' is the name of the reference method");
@@ -376,6 +381,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
     v.rotational.grid_cells = int(item.integer("grid_cells", base.rotational.grid_cells, "cells a side of the density grid", 2, 1000));
     v.rotational.hill_climbing.max_evaluations = int(item.integer("max_evaluations", base.rotational.hill_climbing.max_evaluations,
         "hill-climbing evaluations (0: the RANSAC axis alone)", 0, 10000000));
+    v.rotational.table_start = item.boolean("table_start", base.rotational.table_start,
+        "also refine from the table normal (false with max_evaluations 0: the RANSAC axis alone)");
     v.mesh = item.string("mesh", base.mesh, "lathe, poisson or none", {"lathe", "poisson", "none"});
     s.variants.push_back(v);
   }

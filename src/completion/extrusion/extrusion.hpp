@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -175,6 +176,16 @@ struct RotationalOptions {
   /// but the table says where it ends (as the linear extrusion's `table` does). Default: unknown.
   std::optional<Plane> table;
   double table_axis_max_deg = 20.0;
+  /// With a known table: refine a second start, the table normal through the point its normal
+  /// lines pass closest to (axis_point_for_direction), and keep whichever refined axis has the
+  /// lower exact kernel-density energy (`rotational_kde_energy`, grid-free, so the two
+  /// refinements compare). The upright axis wins unless the other is lower by more than
+  /// `table_start_margin` (a share of the energy): a near-sphere is explained by every axis
+  /// through its centre, and only the upright one revolves a cap seen from the side into the
+  /// whole object. Defaults true and 0.02.
+  bool table_start = true;
+  double table_start_margin = 0.05;
+  double table_start_tolerance_deg = 15.0;
 };
 
 /// Result of `fit_rotational`. (r, h) coordinates: r = distance to `axis`, h = position along
@@ -183,10 +194,16 @@ struct RotationalFit {
   bool found = false;
   std::string reason;           ///< why not found ("" when found)
   Line axis;                    ///< refined axis; direction oriented to +z (world up) when not horizontal
-  Line initial_axis;            ///< RANSAC + least-squares axis before refinement
+  Line initial_axis;            ///< start of the chosen refinement: the RANSAC + least-squares axis,
+                                ///< or the table-normal start (`start`)
+  std::string start = "ransac"; ///< which start the axis was refined from: "ransac" | "table"
+  /// Shares of the normals the two refined axes explain (rotational_explained) when the table
+  /// start ran (else NaN).
+  double ransac_start_explained = std::numeric_limits<double>::quiet_NaN();
+  double table_start_explained = std::numeric_limits<double>::quiet_NaN();
   double energy = 0.0;          ///< minimized objective at `axis` (−E of eq. 3 for "grid")
   double initial_energy = 0.0;  ///< same objective at `initial_axis`
-  int evaluations = 0;          ///< objective evaluations of the refinement
+  int evaluations = 0;          ///< objective evaluations of the chosen refinement
   int hypotheses = 0;           ///< normal-line intersection points kept
   int inliers = 0;              ///< of them, RANSAC inliers of the initial axis
   std::vector<Vec2> profile_rh; ///< every observed point as (r, h), input order
@@ -208,7 +225,9 @@ struct RotationalFit {
 /// 2. Initial axis: RANSAC line through the hypothesis points, then the least-squares (principal
 ///    component) line of its inliers.
 /// 3. Refinement: dynamic hill climbing over the axis' 4 DoF (two tilts of the direction, 2-D
-///    offset) within ±max_tilt_deg, ±max_offset, minimizing `rotational_energy`.
+///    offset) within ±max_tilt_deg, ±max_offset, minimizing `rotational_energy`; with a known
+///    table also from the table normal (`table_start`), keeping the refined axis that explains
+///    more normals (a second start beside the paper's single RANSAC axis).
 /// 4. Profile and completion: the observed points in (r, h) are the profile; a closed curve is
 ///    built from them (`profile`), and the points are revolved about the axis into `completed`,
 ///    normals revolved too (outward, as the input's).
@@ -253,6 +272,13 @@ double rotational_energy(const std::vector<Vec3>& points, const Line& axis, cons
 /// mean Parzen density of the (r, h) points at themselves, with a Gaussian kernel of `bandwidth`
 /// (m): −(1/n²) Σ_i Σ_j exp(−|q_i − q_j|² / (2 bandwidth²)). O(n²).
 double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, double bandwidth);
+
+/// \brief Point of the axis of revolution with a known `direction`: the point, in the plane
+/// perpendicular to it, that the cloud's normal lines pass closest to (weighted least squares,
+/// reweighted 4 times without lines farther than 3 median distances). nullopt when the normals
+/// do not determine it (fewer than 3 normals off the direction, or all in one plane: a flat face).
+/// The returned point lies in the plane through the origin perpendicular to `direction` (m).
+std::optional<Vec3> axis_point_for_direction(const Cloud& cloud_with_normals, const Vec3& direction);
 /// \brief Point counts of the (r, h) grid of eq. 3 for `axis` (bilinear binning, one phase):
 /// width = r cells (r grows to the right), height = h cells (h grows upward, row 0 at the top).
 Image<float> rotational_density(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -135,6 +136,49 @@ Line axis_of(const Eigen::VectorXd& x, const Vec3& c0, const Vec3& d0, const Vec
 }
 
 }  // namespace
+
+std::optional<Vec3> axis_point_for_direction(const Cloud& cloud, const Vec3& direction) {
+  if (!cloud.has_normals() || cloud.size() < 3) return std::nullopt;
+  const Vec3 d = direction.normalized();
+  const auto [e1, e2] = perpendicular_basis(d);
+  // In the plane perpendicular to d each normal line is a 2-D line p + t·n; the axis point c
+  // minimizes the squared distances to them, each weighted by the squared length of its
+  // projected normal (normals along d, on caps, say nothing about c). Iteratively reweighted:
+  // lines farther than 3 median distances from the estimate (another wall's mixed normals, a
+  // handle) are dropped.
+  struct L2 { Eigen::Vector2d m; double rhs, w; };
+  std::vector<L2> lines;
+  lines.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector2d n(cloud.normals[i].dot(e1), cloud.normals[i].dot(e2));
+    const double len = n.norm();
+    if (len < 0.3) continue;
+    const Eigen::Vector2d m(-n.y() / len, n.x() / len);
+    const Eigen::Vector2d p(cloud.points[i].dot(e1), cloud.points[i].dot(e2));
+    lines.push_back({m, m.dot(p), len * len});
+  }
+  if (lines.size() < 3) return std::nullopt;
+  std::vector<char> keep(lines.size(), 1);
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      if (!keep[k]) continue;
+      A += lines[k].w * lines[k].m * lines[k].m.transpose();
+      b += lines[k].w * lines[k].m * lines[k].rhs;
+    }
+    // Normals in one direction only (a flat face) leave c undetermined along it.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(A);
+    if (!(es.eigenvalues()(0) > 1e-3 * es.eigenvalues()(1))) return std::nullopt;
+    c = A.ldlt().solve(b);
+    std::vector<double> res(lines.size());
+    for (std::size_t k = 0; k < lines.size(); ++k) res[k] = std::abs(lines[k].m.dot(c) - lines[k].rhs);
+    const double limit = 3.0 * std::max(median_of(res), 1e-4);
+    for (std::size_t k = 0; k < lines.size(); ++k) keep[k] = res[k] <= limit;
+  }
+  return Vec3(c.x() * e1 + c.y() * e2);
+}
 
 EnergyGrid make_energy_grid(const std::vector<Vec3>& points, const Line& axis, int cells) {
   if (points.empty()) throw std::invalid_argument("make_energy_grid: no points");
@@ -308,47 +352,89 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   fit.initial_axis = init;
   fit.axis_ms = sw.elapsed_ms();
 
-  // ---- 3. Refinement: dynamic hill climbing over the axis' 4 DoF. ----
+  // ---- 3. Refinement: dynamic hill climbing over the axis' 4 DoF, from each start. ----
   sw.restart();
-  const Vec3 d0 = init.direction, c0 = init.point;
-  const auto [e1, e2] = perpendicular_basis(d0);
   const bool kde = opt.energy == "kde";
   const std::vector<Vec3> epts = strided(cloud.points, kde ? opt.kde_max_points : opt.energy_max_points);
-  const EnergyGrid grid = make_energy_grid(epts, init, opt.grid_cells);
-  auto energy_at = [&](const Line& l) {
-    return kde ? rotational_kde_energy(epts, l, opt.kde_bandwidth) : rotational_energy(epts, l, grid);
+  struct Refined {
+    Line start, axis;
+    double start_energy = 0, energy = 0;
+    int evaluations = 0;
+    std::vector<Line> trace;
   };
-  double best_seen = std::numeric_limits<double>::infinity();
-  Line best_axis = init;
-  auto objective = [&](const Eigen::VectorXd& x) {
-    const Line l = axis_of(x, c0, d0, e1, e2);
-    const double e = energy_at(l);
-    if (opt.record_trace) {
-      if (e < best_seen) best_seen = e, best_axis = l;
-      fit.trace.push_back(best_axis);
+  // One refinement: the grid's cells are fixed from its own start (make_energy_grid), so energies
+  // of two refinements are not comparable; the arbiter below is grid-free.
+  auto refine = [&](const Line& start, RandomStream& stream) {
+    Refined out;
+    out.start = start;
+    const Vec3 d0 = start.direction, c0 = start.point;
+    const auto [e1, e2] = perpendicular_basis(d0);
+    const EnergyGrid grid = make_energy_grid(epts, start, opt.grid_cells);
+    auto energy_at = [&](const Line& l) {
+      return kde ? rotational_kde_energy(epts, l, opt.kde_bandwidth) : rotational_energy(epts, l, grid);
+    };
+    double best_seen = std::numeric_limits<double>::infinity();
+    Line best_axis = start;
+    auto objective = [&](const Eigen::VectorXd& x) {
+      const Line l = axis_of(x, c0, d0, e1, e2);
+      const double e = energy_at(l);
+      if (opt.record_trace) {
+        if (e < best_seen) best_seen = e, best_axis = l;
+        out.trace.push_back(best_axis);
+      }
+      return e;
+    };
+    const double tilt = opt.max_tilt_deg * kDeg;
+    Eigen::VectorXd lo(4), hi(4);
+    lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
+    hi = -lo;
+    // max_evaluations = 0 keeps the start (the ablation's "without hill climbing").
+    HillClimbingResult hc;
+    if (opt.hill_climbing.max_evaluations > 0) {
+      hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4), opt.hill_climbing, stream);
+    } else {
+      hc.x = Eigen::VectorXd::Zero(4);
+      hc.f = energy_at(start);
     }
-    return e;
+    out.start_energy = energy_at(start);
+    out.axis = axis_of(hc.x, c0, d0, e1, e2);
+    out.energy = hc.f;
+    if (out.start_energy <= hc.f) {  // never return worse than the start
+      out.axis = start;
+      out.energy = out.start_energy;
+    }
+    out.evaluations = hc.evaluations;
+    return out;
   };
-  const double tilt = opt.max_tilt_deg * kDeg;
-  Eigen::VectorXd lo(4), hi(4);
-  lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
-  hi = -lo;
-  // max_evaluations = 0 keeps the RANSAC axis (the ablation's "without hill climbing").
-  HillClimbingResult hc;
-  if (opt.hill_climbing.max_evaluations > 0) {
-    hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4), opt.hill_climbing, rng);
-  } else {
-    hc.x = Eigen::VectorXd::Zero(4);
-    hc.f = energy_at(init);
+  Refined chosen = refine(init, rng);
+  // Second start: the supporting plane's normal through the point that its normal lines pass
+  // closest to. Household objects of revolution mostly stand upright, and where the normals
+  // leave the direction ill-determined (a near-sphere: every axis through its centre explains
+  // it; a wide shallow bowl) the RANSAC line wanders. The share of normals each refined axis
+  // explains decides (not the energy: each refinement's grid is its own, and the density prefers
+  // the axis through a sphere's patch, which revolves the patch onto a short arc); the upright
+  // one wins within `table_start_margin`, as only it revolves a side view into a whole sphere.
+  if (opt.table && opt.table_start) {
+    const Vec3 up = opt.table->normal.normalized();
+    if (const std::optional<Vec3> c = axis_point_for_direction(cloud, up)) {
+      RandomStream table_rng = rng.substream(0x7AB1E);
+      Refined upright = refine(Line{foot(*c, up, centroid), up}, table_rng);
+      const double e_ransac = rotational_explained(cloud, chosen.axis, opt.table_start_tolerance_deg);
+      const double e_upright = rotational_explained(cloud, upright.axis, opt.table_start_tolerance_deg);
+      fit.ransac_start_explained = e_ransac;
+      fit.table_start_explained = e_upright;
+      if (e_upright >= e_ransac - opt.table_start_margin) {
+        chosen = std::move(upright);
+        fit.start = "table";
+      }
+    }
   }
-  fit.initial_energy = energy_at(init);
-  Line axis = axis_of(hc.x, c0, d0, e1, e2);
-  fit.energy = hc.f;
-  if (fit.initial_energy <= hc.f) {  // never return worse than the start
-    axis = init;
-    fit.energy = fit.initial_energy;
-  }
-  fit.evaluations = hc.evaluations;
+  fit.initial_axis = chosen.start;
+  fit.initial_energy = chosen.start_energy;
+  fit.energy = chosen.energy;
+  fit.evaluations = chosen.evaluations;
+  fit.trace = std::move(chosen.trace);
+  Line axis = chosen.axis;
   axis.direction = oriented(axis.direction);
   axis.point = foot(axis.point, axis.direction, centroid);
   fit.axis = axis;

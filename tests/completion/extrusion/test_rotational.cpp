@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -85,7 +86,7 @@ struct CutCloud {
   Cloud cloud;
   Vec3 viewpoint;
 };
-CutCloud cut_cloud(const Mesh& mesh, bool holes, RandomStream& rng) {
+CutCloud cut_cloud(const Mesh& mesh, bool holes, RandomStream& rng, int normal_neighbours = 20) {
   sim::CutOptions co;
   co.samples = 20000;
   co.output_points = 4000;
@@ -95,7 +96,7 @@ CutCloud cut_cloud(const Mesh& mesh, bool holes, RandomStream& rng) {
   so.holes = holes;
   const sim::CutView cut = sim::cut_view(mesh, co, noise, so, sim::KinectCamera{}, rng);
   CutCloud out;
-  out.cloud = perception::estimate_normals(cut.cloud.points, cut.viewpoint, 20);
+  out.cloud = perception::estimate_normals(cut.cloud.points, cut.viewpoint, normal_neighbours);
   out.viewpoint = cut.viewpoint;
   return out;
 }
@@ -309,6 +310,104 @@ TEST(FitRotational, WallsContinueDownToAKnownTable) {
     const eval::DistanceStats s = eval::distance_stats(md.distances(tabled.completed.points));
     EXPECT_LE(s.mean, 0.002) << name;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The axis point for a known direction: exact samples of half a cylinder whose axis is vertical
+// at (12, -7) mm give that point (every normal line passes through it); a single flat face gives
+// none (its normal lines are parallel: the point is undetermined along the face).
+TEST(AxisPointForDirection, FindsTheCylinderAxisAndRefusesAFlatFace) {
+  Cloud half;
+  const Vec2 c(0.012, -0.007);
+  for (int i = 0; i < 400; ++i) {
+    const double a = kPi * i / 400.0, z = 0.1 * ((i * 37) % 400) / 400.0;
+    const Vec3 radial(std::cos(a), std::sin(a), 0.0);
+    half.points.push_back(Vec3(c.x(), c.y(), 0) + 0.033 * radial + Vec3(0, 0, z));
+    half.normals.push_back(radial);
+  }
+  const std::optional<Vec3> p = axis_point_for_direction(half, Vec3::UnitZ());
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->x(), c.x(), 1e-9);
+  EXPECT_NEAR(p->y(), c.y(), 1e-9);
+  EXPECT_NEAR(p->z(), 0.0, 1e-12);  // in the plane through the origin perpendicular to the direction
+
+  Cloud face;
+  for (int i = 0; i < 100; ++i) {
+    face.points.push_back(Vec3(0.001 * i, 0.02, 0.001 * (i % 10)));
+    face.normals.push_back(Vec3::UnitY());
+  }
+  EXPECT_FALSE(axis_point_for_direction(face, Vec3::UnitZ()).has_value());
+}
+
+/// Mean completeness (m) of a fit's completed cloud against `mesh`.
+double completeness_of(const RotationalFit& fit, const Mesh& mesh, RandomStream& rng) {
+  eval::SurfaceMetricsOptions eo;
+  eo.ground_truth_samples = 5000;
+  return eval::compare_to_mesh(fit.completed.points, mesh, rng, eo).completeness.mean;
+}
+
+// A near-sphere (the apple: 75 × 72 mm) is explained by every axis through its centre, and the
+// density energy prefers the one through the middle of the patch (the patch revolves onto a
+// short arc): revolving a side view about it rebuilds only a band. A wide shallow bowl's normals
+// leave the RANSAC direction loose as well. With the table known, the table-normal start is
+// refined too and kept unless the other axis explains more normals by the margin, so the
+// completion covers the whole object. Cuts with the accuracy configs' k = 120 normals.
+TEST(FitRotational, TableStartCompletesNearSpheresAndShallowBowls) {
+  for (const std::string name : {"apple", "bowl"}) {
+    const Mesh mesh = io::build_procedural_mesh(household(name));
+    std::vector<double> with, without;
+    int upright = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+      RandomStream cut_rng = stream(name, 300 + trial, "cut");
+      const CutCloud cc = cut_cloud(mesh, trial % 2 == 1, cut_rng, 120);
+      RotationalOptions on, off;
+      on.table = off.table = Plane{Vec3::UnitZ(), 0.0};
+      off.table_start = false;
+      RandomStream r1 = stream(name, 300 + trial, "ransac"), r2 = stream(name, 300 + trial, "ransac");
+      const RotationalFit a = fit_rotational(cc.cloud, on, r1), b = fit_rotational(cc.cloud, off, r2);
+      ASSERT_TRUE(a.found && b.found) << name << " trial " << trial;
+      RandomStream e1 = stream(name, trial, "eval"), e2 = stream(name, trial, "eval");
+      with.push_back(completeness_of(a, mesh, e1) * 1e3);
+      without.push_back(completeness_of(b, mesh, e2) * 1e3);
+      upright += a.start == "table";
+      std::printf("  %s trial %d: start %s (explained %.3f upright vs %.3f), axis %.1f° -> completeness %.2f mm; "
+                  "without the table start %.1f°, %.2f mm\n",
+                  name.c_str(), trial, a.start.c_str(), a.table_start_explained, a.ransac_start_explained,
+                  angle_deg(a.axis, {Vec3::Zero(), Vec3::UnitZ()}), with.back(),
+                  angle_deg(b.axis, {Vec3::Zero(), Vec3::UnitZ()}), without.back());
+    }
+    std::printf("%s: completeness median %.2f mm with the table start, %.2f mm without; upright kept %d/8\n",
+                name.c_str(), quantile(with, 0.5), quantile(without, 0.5), upright);
+    EXPECT_LE(quantile(with, 0.5), 3.0) << name;
+    EXPECT_LE(quantile(with, 0.5), quantile(without, 0.5)) << name;
+  }
+}
+
+// The table start must not stand a lying can up: a soda can on its side (axis along x, resting on
+// the table) keeps the RANSAC axis, whose normals the upright one cannot explain.
+TEST(FitRotational, LyingCanKeepsItsHorizontalAxis) {
+  const Mesh upright = io::build_procedural_mesh(household("soda_can"));
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()).toRotationMatrix();  // z -> x
+  T.translation() = Vec3(-0.06, 0.0, 0.033);                                   // resting on z = 0
+  const Mesh lying = transformed(upright, T);
+  int kept = 0, n = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    RandomStream cut_rng = stream("lying_can", trial, "cut");
+    const CutCloud cc = cut_cloud(lying, false, cut_rng, 120);
+    RotationalOptions o;
+    o.table = Plane{Vec3::UnitZ(), 0.0};
+    RandomStream rng = stream("lying_can", trial, "ransac");
+    const RotationalFit fit = fit_rotational(cc.cloud, o, rng);
+    ASSERT_TRUE(fit.found) << fit.reason;
+    const double ang = angle_deg(fit.axis, {Vec3::Zero(), Vec3::UnitX()});
+    std::printf("  lying can trial %d: start %s (explained %.3f upright vs %.3f), axis %.2f° from x\n", trial,
+                fit.start.c_str(), fit.table_start_explained, fit.ransac_start_explained, ang);
+    ++n;
+    kept += fit.start == "ransac";
+    EXPECT_LE(ang, 5.0) << "trial " << trial;
+  }
+  EXPECT_EQ(kept, n);
 }
 
 // ---------------------------------------------------------------------------------------------
