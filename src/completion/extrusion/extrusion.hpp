@@ -177,12 +177,13 @@ struct RotationalOptions {
   std::optional<Plane> table;
   double table_axis_max_deg = 20.0;
   /// With a known table: refine a second start, the table normal through the point its normal
-  /// lines pass closest to (axis_point_for_direction), and keep whichever refined axis has the
-  /// lower exact kernel-density energy (`rotational_kde_energy`, grid-free, so the two
-  /// refinements compare). The upright axis wins unless the other is lower by more than
-  /// `table_start_margin` (a share of the energy): a near-sphere is explained by every axis
-  /// through its centre, and only the upright one revolves a cap seen from the side into the
-  /// whole object. Defaults true and 0.02.
+  /// lines pass closest to (axis_point_for_direction), and keep whichever refined axis explains
+  /// the larger share of the normals (rotational_explained within `table_start_tolerance_deg`;
+  /// the energies of two refinements do not compare, each grid being fixed from its own start).
+  /// The upright axis wins unless the other explains more by `table_start_margin`: a near-sphere
+  /// is explained by every axis through its centre, and only the upright one revolves a cap
+  /// seen from the side into the whole object. Not run when the refined RANSAC axis is within 1°
+  /// of the table normal. Defaults true, 0.05 and 15°.
   bool table_start = true;
   double table_start_margin = 0.05;
   double table_start_tolerance_deg = 15.0;

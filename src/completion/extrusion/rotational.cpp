@@ -414,7 +414,10 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   // explains decides (not the energy: each refinement's grid is its own, and the density prefers
   // the axis through a sphere's patch, which revolves the patch onto a short arc); the upright
   // one wins within `table_start_margin`, as only it revolves a side view into a whole sphere.
-  if (opt.table && opt.table_start) {
+  // Skipped when the refined RANSAC axis is already upright within 1°: it would repeat the search.
+  const bool upright_already =
+      opt.table && std::abs(chosen.axis.direction.normalized().dot(opt.table->normal.normalized())) >= std::cos(kDeg);
+  if (opt.table && opt.table_start && !upright_already) {
     const Vec3 up = opt.table->normal.normalized();
     if (const std::optional<Vec3> c = axis_point_for_direction(cloud, up)) {
       RandomStream table_rng = rng.substream(0x7AB1E);
