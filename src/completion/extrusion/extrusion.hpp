@@ -198,6 +198,9 @@ struct RotationalFit {
   Line initial_axis;            ///< start of the chosen refinement: the RANSAC + least-squares axis,
                                 ///< or the table-normal start (`start`)
   std::string start = "ransac"; ///< which start the axis was refined from: "ransac" | "table"
+  /// The refined RANSAC-start axis when the table start ran (the alternative choose_extrusion
+  /// weighs against the linear extrusion).
+  std::optional<Line> ransac_axis;
   /// Shares of the normals the two refined axes explain (rotational_explained) when the table
   /// start ran (else NaN).
   double ransac_start_explained = std::numeric_limits<double>::quiet_NaN();
@@ -392,14 +395,25 @@ namespace symgrasp::completion {
 
 /// \brief Share of points whose normal lies within `tolerance_deg` of the meridian plane through
 /// the axis and the point: 1 for a noiseless surface of revolution about `axis`. Points within
-/// 1 mm of the axis count as explained (their meridian plane is undefined).
-double rotational_explained(const Cloud& cloud_with_normals, const Line& axis, double tolerance_deg = 10.0);
+/// 1 mm of the axis count as explained (their meridian plane is undefined). Cap points, whose
+/// normal is within `cap_deg` of the axis, are left out of the share: any axis parallel to a flat
+/// face explains that face (a soap bar seen from above is not a disc). When fewer than 20 points
+/// (or 5 %) are left, or cap_deg <= 0, every point counts.
+double rotational_explained(const Cloud& cloud_with_normals, const Line& axis, double tolerance_deg = 10.0,
+                            double cap_deg = 30.0);
+
+/// The linear fit's share of the informative normals: wall points among the points that are not
+/// caps (LinearFit::quality / (1 − caps)); its `explained` when nearly every point is a cap.
+double linear_informative_share(const LinearFit& fit);
 
 struct ExtrusionChoiceOptions {
   double min_explained = 0.5;       ///< a kind must explain at least this share of the normals
   double rotational_margin = 0.05;  ///< rotational wins ties within this (a cylinder is also a prism)
   double tolerance_deg = 15.0;      ///< normal tolerance of rotational_explained (normals re-estimated
                                     ///< from 1 mm-noise clouds scatter by about 10°)
+  /// Normals within this angle of a model's axis are caps, left out of both shares (they fit any
+  /// axis parallel to them); 0 counts every normal. Default 0.
+  double cap_deg = 0.0;
 };
 
 /// Both analyses of one cloud and the kind whose fit explains the normals best.

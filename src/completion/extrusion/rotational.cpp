@@ -422,10 +422,11 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
     if (const std::optional<Vec3> c = axis_point_for_direction(cloud, up)) {
       RandomStream table_rng = rng.substream(0x7AB1E);
       Refined upright = refine(Line{foot(*c, up, centroid), up}, table_rng);
-      const double e_ransac = rotational_explained(cloud, chosen.axis, opt.table_start_tolerance_deg);
-      const double e_upright = rotational_explained(cloud, upright.axis, opt.table_start_tolerance_deg);
+      const double e_ransac = rotational_explained(cloud, chosen.axis, opt.table_start_tolerance_deg, 30.0);
+      const double e_upright = rotational_explained(cloud, upright.axis, opt.table_start_tolerance_deg, 30.0);
       fit.ransac_start_explained = e_ransac;
       fit.table_start_explained = e_upright;
+      fit.ransac_axis = Line{chosen.axis.point, oriented(chosen.axis.direction)};
       if (e_upright >= e_ransac - opt.table_start_margin) {
         chosen = std::move(upright);
         fit.start = "table";

@@ -19,6 +19,8 @@
 #include "eval/eval.hpp"
 #include "io/io.hpp"
 #include "perception/perception.hpp"
+#include "sim/sim.hpp"
+#include "perception/perception.hpp"
 
 using namespace symgrasp;
 using namespace symgrasp::completion;
@@ -267,4 +269,38 @@ TEST(ExtrusionChoice, CansAreRotationalBoxesLinear) {
   EXPECT_EQ(c_box.kind, "linear") << c_box.rotational_score << " vs " << c_box.linear_score;
   EXPECT_GT(c_can.rotational_score, 0.9);  // exact samples: every normal lies in its meridian plane
   EXPECT_LT(c_box.rotational_score, c_box.linear_score);
+}
+
+// The table-normal start of the rotational analysis must not turn a flat linear object into a
+// disc: the Dove-like soap bar (90 x 60 x 30 mm, vertical edges rounded 15 mm) in simulated
+// Kinect frames at the paper's three Table II cells, table known to both analyses as in table2.
+// Seen from above it is mostly its top face, which any vertical axis explains; the upright
+// rotational axis then explains more normals than the linear one, but the RANSAC-start
+// rotational axis explains fewer than the linear extrusion, so the linear extrusion is chosen.
+TEST(ExtrusionChoice, SoapBarOnTheTableStaysLinear) {
+  using namespace symgrasp;
+  const auto specs = io::load_household_dataset(fs::path(SYMGRASP_SOURCE_DIR) / "datasets/household.yaml");
+  const auto it = std::find_if(specs.begin(), specs.end(), [](const io::ObjectSpec& o) { return o.name == "soap_bar"; });
+  ASSERT_NE(it, specs.end());
+  const Mesh soap = io::build_procedural_mesh(*it);
+  for (const std::string location : {"B4", "C3", "C4"}) {
+    sim::Scene scene;
+    scene.add("soap_bar", soap, table_location(location));
+    const sim::RayCaster caster(scene);
+    const sim::KinectCamera camera;
+    const sim::SensorFrame frame =
+        sim::simulate_frame(caster, camera, sim::SensorOptions{}, RandomStream(StreamKey{1, "test", "soap_bar", location, 0, "sensor"}));
+    const perception::Perception seen = perception::perceive(frame.depth, camera.intrinsics, camera.world_T_camera);
+    ASSERT_EQ(seen.objects.size(), 1u) << location;
+    const View& view = seen.objects[0].view;
+    completion::RotationalOptions ro;
+    ro.table = view.table;
+    completion::LinearOptions lo;
+    lo.table = view.table;
+    RandomStream rng(StreamKey{1, "test", "soap_bar", location, 0, "extrusion"});
+    const auto c = completion::choose_extrusion(view.cloud, ro, lo, completion::ExtrusionChoiceOptions{}, rng);
+    std::printf("soap bar at %s: %s (rotational start %s, %.3f; linear %.3f)\n", location.c_str(), c.kind.c_str(),
+                c.rotational.start.c_str(), c.rotational_score, c.linear_score);
+    EXPECT_EQ(c.kind, "linear") << location;
+  }
 }
