@@ -533,12 +533,16 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
     for (int b = 0; b < o_first; ++b) {
       r_out[b] = r0;
       continued.push_back({r0, hc_of_bin(h_lo, bin, b), 1.0, 0.0});
-      if (through) {
+    }
+    // The inner wall continues from its own lowest bin, which may lie up to `tol` above the
+    // outer wall's: every bin below it gets the inner radius (no gap is left undefined).
+    if (through) {
+      for (int b = 0; b < i_range.first; ++b) {
         r_in[b] = ri;
         continued.push_back({ri, hc_of_bin(h_lo, bin, b), -1.0, 0.0});
       }
+      i_range.first = 0;
     }
-    if (through) i_range.first = 0;
     o_first = 0;
     const double cell = opt.revolve_cell > 0 ? opt.revolve_cell : bin;
     for (double r = ri + 0.5 * cell; r < r0; r += cell) continued.push_back({r, h_lo, 0.0, -1.0});

@@ -312,6 +312,37 @@ TEST(FitRotational, WallsContinueDownToAKnownTable) {
   }
 }
 
+// A roll whose inner wall is seen from 2.5 mm higher up than its outer wall (a through hole within
+// the 4 mm tolerance): both walls continue down to the table and every profile vertex is finite
+// (the inner bins between the two lowest observed heights were left undefined before).
+TEST(FitRotational, InnerWallContinuesFromItsOwnLowestBin) {
+  const Mesh mesh = io::build_procedural_mesh(household("toilet_paper_roll"));
+  const double H = height_of(mesh);
+  RandomStream srng = stream("toilet_paper_roll", 1, "samples");
+  const Cloud all = eval::sample_surface(mesh, 20000, srng);
+  const Vec3 view(0.3, 0.0, 0.8);
+  Cloud seen;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Vec3& p = all.points[i];
+    const bool inner = all.normals[i].dot(Vec3(p.x(), p.y(), 0)) < 0;
+    if (p.z() > 0.5 * H + (inner ? 0.0025 : 0.0) && all.normals[i].dot(view - p) > 0) {
+      seen.points.push_back(p);
+      seen.normals.push_back(all.normals[i]);
+    }
+  }
+  RotationalOptions o;
+  o.table = Plane{Vec3::UnitZ(), 0.0};
+  RandomStream rng = stream("toilet_paper_roll", 1, "ransac");
+  const RotationalFit fit = fit_rotational(seen, o, rng);
+  ASSERT_TRUE(fit.found) << fit.reason;
+  for (const Vec2& q : fit.profile) ASSERT_TRUE(q.allFinite()) << "profile vertex " << q.transpose();
+  const double true_area = polygon_area(household("toilet_paper_roll").truth.profile);
+  std::printf("roll, inner wall seen from 2.5 mm higher: profile area %.2f cm², true %.2f cm²\n",
+              polygon_area(fit.profile) * 1e4, true_area * 1e4);
+  EXPECT_TRUE(fit.hollow);
+  EXPECT_NEAR(polygon_area(fit.profile), true_area, 0.1 * true_area);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The axis point for a known direction: exact samples of half a cylinder whose axis is vertical
 // at (12, -7) mm give that point (every normal line passes through it); a single flat face gives
