@@ -1,5 +1,5 @@
-// Which extrusion explains a partial cloud: rotational, linear or none, by the share of the
-// informative surface normals (not on caps) each fitted model accounts for.
+// Which extrusion explains a partial cloud: rotational, linear or none, by the share of surface
+// normals each fitted model accounts for.
 #include <cmath>
 
 #include "completion/extrusion/extrusion.hpp"
@@ -27,12 +27,6 @@ double rotational_explained(const Cloud& cloud, const Line& axis, double toleran
   return double(explained) / double(informative);
 }
 
-double linear_informative_share(const LinearFit& fit) {
-  // quality = share of wall points (normal perpendicular to the axis), explained = walls + caps.
-  const double caps = fit.explained - fit.quality;
-  return caps < 0.95 ? fit.quality / (1.0 - caps) : fit.explained;
-}
-
 ExtrusionChoice choose_extrusion(const Cloud& cloud, const RotationalOptions& rotational, const LinearOptions& linear,
                                  const ExtrusionChoiceOptions& options, RandomStream& rng) {
   ExtrusionChoice c;
@@ -41,15 +35,15 @@ ExtrusionChoice choose_extrusion(const Cloud& cloud, const RotationalOptions& ro
   c.rotational = fit_rotational(cloud, rotational, rot_rng);
   c.linear = fit_linear(cloud, linear, lin_rng);
   if (c.rotational.found)
-    c.rotational_score = rotational_explained(cloud, c.rotational.axis, options.tolerance_deg, options.cap_deg);
-  if (c.linear.found) c.linear_score = options.cap_deg > 0 ? linear_informative_share(c.linear) : c.linear.explained;
+    c.rotational_score = rotational_explained(cloud, c.rotational.axis, options.tolerance_deg);
+  if (c.linear.found) c.linear_score = c.linear.explained;
   const bool linear_ok = c.linear.found && c.linear_score >= options.min_explained;
   // The table-normal start helps objects of revolution whose normals leave the axis loose; it
   // must not turn an object that the linear extrusion explains better than the data's own
   // (RANSAC-start) rotational axis into a disc of revolution (a soap bar seen from above).
   if (c.rotational.found && c.rotational.start == "table" && c.rotational.ransac_axis && linear_ok) {
     const double ransac_score =
-        rotational_explained(cloud, *c.rotational.ransac_axis, options.tolerance_deg, options.cap_deg);
+        rotational_explained(cloud, *c.rotational.ransac_axis, options.tolerance_deg);
     const bool ransac_wins = ransac_score >= options.min_explained && ransac_score >= c.linear_score - options.rotational_margin;
     if (!ransac_wins) {
       c.kind = "linear";

@@ -395,25 +395,17 @@ namespace symgrasp::completion {
 
 /// \brief Share of points whose normal lies within `tolerance_deg` of the meridian plane through
 /// the axis and the point: 1 for a noiseless surface of revolution about `axis`. Points within
-/// 1 mm of the axis count as explained (their meridian plane is undefined). Cap points, whose
-/// normal is within `cap_deg` of the axis, are left out of the share: any axis parallel to a flat
-/// face explains that face (a soap bar seen from above is not a disc). When fewer than 20 points
-/// (or 5 %) are left, or cap_deg <= 0, every point counts.
+/// 1 mm of the axis count as explained (their meridian plane is undefined). With cap_deg > 0,
+/// cap points, whose normal is within `cap_deg` of the axis, are left out of the share (any axis
+/// parallel to a flat face explains that face), unless fewer than 20 points (or 5 %) would remain.
 double rotational_explained(const Cloud& cloud_with_normals, const Line& axis, double tolerance_deg = 10.0,
-                            double cap_deg = 30.0);
-
-/// The linear fit's share of the informative normals: wall points among the points that are not
-/// caps (LinearFit::quality / (1 − caps)); its `explained` when nearly every point is a cap.
-double linear_informative_share(const LinearFit& fit);
+                            double cap_deg = 0.0);
 
 struct ExtrusionChoiceOptions {
   double min_explained = 0.5;       ///< a kind must explain at least this share of the normals
   double rotational_margin = 0.05;  ///< rotational wins ties within this (a cylinder is also a prism)
   double tolerance_deg = 15.0;      ///< normal tolerance of rotational_explained (normals re-estimated
                                     ///< from 1 mm-noise clouds scatter by about 10°)
-  /// Normals within this angle of a model's axis are caps, left out of both shares (they fit any
-  /// axis parallel to them); 0 counts every normal. Default 0.
-  double cap_deg = 0.0;
 };
 
 /// Both analyses of one cloud and the kind whose fit explains the normals best.
