@@ -10,7 +10,6 @@ trials: 10
 accuracy:
   views: [cut, kinect]
   methods: [extrusion, visible-only]
-  mesh: lathe
 cut:
   output_points: 4000   # about the paper's cloud sizes; denser 1 mm-noise patches give poor k = 20 normals
 perception:

@@ -9,7 +9,6 @@ trials: 3
 accuracy:
   views: [cut, kinect]
   methods: [extrusion, visible-only]
-  mesh: lathe
 cut:
   output_points: 4000
 perception:

@@ -184,25 +184,25 @@ class ObjectResolver {
 /// The objects of a config's `objects` list (every object of the default dataset when absent).
 std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const ObjectResolver& resolver);
 
-/// Options of `bench complete`.
+/// Options of `bench complete` (the pipeline's `complete` on a cloud or a depth frame).
 struct CompleteOptions {
-  fs::path cloud;                        ///< PLY, PCD or text cloud
-  std::string method = "superquadric";   ///< a name from completion_methods()
-  bool symmetry = true;                  ///< mirror before fitting (superquadric)
+  std::optional<fs::path> cloud;         ///< --cloud: the object's cloud (PLY, PCD or text)
+  std::optional<fs::path> scene;         ///< --scene: a depth image (16-bit PNG mm, float TIFF m)
+  std::string method = "superquadric+symmetry";  ///< a name of pipeline::methods()
+  std::optional<bool> symmetry;          ///< --symmetry on|off: switches superquadric <-> superquadric+symmetry
   Vec3 viewpoint = Vec3::Zero();         ///< sensor position in the cloud's frame (a sensor-frame cloud: 0)
-  Vec3 up = Vec3::UnitZ();               ///< the supporting plane's normal in the cloud's frame
+  std::optional<Vec3> up;                ///< table normal when no table is given (default 0,0,1)
+  std::optional<Eigen::Vector4d> table;  ///< --table A,B,C,D: the plane in the cloud's frame and units
+  std::optional<fs::path> table_file;    ///< --table-file: one line "a b c d"
+  std::optional<fs::path> config;        ///< sections symmetry, superquadric, extrusion, perception
+  std::vector<double> intrinsics;        ///< --intrinsics FX,FY,CX,CY of a --scene (default Kinect v1)
+  std::optional<fs::path> camera_pose;   ///< --camera-pose: 4x4 world_T_camera of a --scene (default identity)
+  std::uint64_t seed = 1;                ///< seed of the completion's random stream
   fs::path out;                          ///< folder for parameters.json, completed.ply, mesh.ply
 };
 
-/// A completion method `bench complete` knows: it completes a View and writes its files into
-/// `out`, returning its parameters for parameters.json.
-struct CompletionMethod {
-  std::string name, description;
-  std::function<results::Json(const View&, const CompleteOptions&, const fs::path& out)> run;
-};
-const std::vector<CompletionMethod>& completion_methods();
-
-/// `bench complete`: 0 ok, 1 internal error, 2 bad input.
+/// `bench complete`: 0 a completion (ok or suspect), 4 the method could not complete the cloud
+/// (reason on stderr and in parameters.json), 2 bad input, 1 internal error.
 int complete_command(const CompleteOptions& options);
 
 /// Options of `bench grasp`.

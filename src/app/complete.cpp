@@ -1,144 +1,221 @@
-// `bench complete`: completion of a cloud from a file (a real Kinect capture, another simulator),
-// by a registered method. Without a depth image, the symmetry test projects into a virtual image
-// seen from the viewpoint.
+// `bench complete`: the pipeline's completion of a cloud from a file (a real capture, another
+// simulator) or of every object of a depth frame, with the same defaults as every experiment.
 #include <spdlog/spdlog.h>
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
 #include "app/app.hpp"
 #include "app/exit_codes.hpp"
-#include "completion/extrusion/extrusion.hpp"
-#include "completion/superquadric/superquadric.hpp"
-#include "completion/surface/surface.hpp"
-#include "completion/symmetry/symmetry.hpp"
-#include "perception/perception.hpp"
+#include "app/sim_config.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
 namespace {
 
 using results::Json;
 
-Json vec_json(const Vec3& v) { return Json(Json::Array{v.x(), v.y(), v.z()}); }
-
-Json superquadric_method(const View& view, const CompleteOptions& options, const fs::path& out) {
-  Json params = Json::object();
-  params["method"] = "superquadric";
-  params["points"] = view.cloud.size();
-  Stopwatch clock;
-  std::vector<Vec3> input = view.cloud.points;
-  if (options.symmetry) {
-    const completion::SymmetryResult sym = completion::find_symmetry(view, {});
-    Json s = Json::object();
-    s["found"] = sym.found;
-    s["plane_normal"] = vec_json(sym.plane.normal);
-    s["plane_offset_m"] = sym.plane.offset;
-    s["delta1_px"] = sym.delta1_px;
-    s["delta2_m"] = sym.delta2;
-    s["mirrored_points"] = sym.mirrored.size();
-    s["ms"] = clock.elapsed_ms();
-    params["symmetry"] = s;
-    if (sym.found) input = sym.completed.points;
-    else spdlog::warn("no symmetry plane passed the tests; fitting the observed points alone");
+/// Whitespace-separated numbers of a small text file: exactly `count` finite values.
+std::vector<double> read_numbers(const fs::path& path, std::size_t count, const std::string& option,
+                                 const std::string& expected) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(option + " " + path.string() + ": not a regular file");
+  if (fs::file_size(path, ec) > 4096) throw InputError(option + " " + path.string() + ": larger than 4096 bytes (expected " + expected + ")");
+  std::ifstream in(path);
+  std::vector<double> v;
+  std::string token;
+  while (in >> token) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != token.size() || !std::isfinite(x))
+      throw InputError(fmt::format("{} {}: '{}' is not a finite number (expected {})", option, path.string(), token, expected));
+    v.push_back(x);
   }
-  completion::SuperquadricOptions sq;
-  sq.size_max = 1.5 * bounding_box(view.cloud.points).extents().maxCoeff();
-  sq.table = view.table;
-  const completion::SuperquadricFit fit = completion::fit_superquadric(input, sq);
-  params["fit_ms"] = clock.elapsed_ms();
-  Json shape = Json::object();
-  shape["half_axes_m"] = vec_json(fit.shape.size);
-  shape["e1"] = fit.shape.e1;
-  shape["e2"] = fit.shape.e2;
-  shape["centre_m"] = vec_json(fit.shape.world_T_sq.translation());
-  const Eigen::Quaterniond q(fit.shape.world_T_sq.linear());
-  shape["rotation_wxyz"] = Json(Json::Array{q.w(), q.x(), q.y(), q.z()});
-  shape["cost"] = fit.cost;
-  shape["iterations"] = fit.iterations;
-  shape["converged"] = fit.converged;
-  params["superquadric"] = shape;
-  io::write_cloud_ply(completion::sample_superquadric(fit.shape, 5000), out / "completed.ply");
-  io::write_mesh_ply(completion::mesh_superquadric(fit.shape, 64), out / "mesh.ply");
-  return params;
+  if (v.size() != count)
+    throw InputError(fmt::format("{} {}: {} numbers (expected {})", option, path.string(), v.size(), expected));
+  return v;
 }
 
-Json extrusion_method(const View& view, const CompleteOptions&, const fs::path& out) {
-  Json params = Json::object();
-  params["method"] = "extrusion";
-  params["points"] = view.cloud.size();
-  completion::LinearOptions linear;
-  linear.table = view.table;
-  // The object stands on the plane below it (--up), as for the linear extrusion: walls continue
-  // down to it and the upright axis is tried (RotationalOptions::table, table_start).
-  completion::RotationalOptions rotational;
-  rotational.table = view.table;
-  RandomStream rng(StreamKey{1, "complete", "cloud", "-", 0, "extrusion"});
-  Stopwatch clock;
-  const completion::ExtrusionChoice choice = completion::choose_extrusion(view.cloud, rotational, linear, {}, rng);
-  params["analysis_ms"] = clock.elapsed_ms();
-  params["kind"] = choice.kind;
-  params["rotational_score"] = choice.rotational_score;
-  params["linear_score"] = choice.linear_score;
-  if (choice.kind == "none")
-    throw InputError("no extrusion explains the cloud (rotational " + std::to_string(choice.rotational_score) +
-                     ", linear " + std::to_string(choice.linear_score) + " of the normals)");
-  Mesh mesh;
-  if (choice.kind == "rotational") {
-    const auto& f = choice.rotational;
-    params["axis_point_m"] = vec_json(f.axis.point);
-    params["axis_direction"] = vec_json(f.axis.direction);
-    Json profile = Json::array();
-    for (const Vec2& p : f.profile) profile.push_back(Json(Json::Array{p.x(), p.y()}));
-    params["profile_rh_m"] = profile;
-    mesh = completion::lathe_mesh(f.axis, f.profile, 72);
-  } else {
-    const auto& f = choice.linear;
-    params["axis_direction"] = vec_json(f.axis);
-    params["profile_origin_m"] = vec_json(f.world_T_profile.translation());
-    Json polygon = Json::array();
-    for (const Vec2& p : f.polygon) polygon.push_back(Json(Json::Array{p.x(), p.y()}));
-    params["profile_uv_m"] = polygon;
-    params["extent_m"] = Json(Json::Array{f.w_min, f.w_max});
-    mesh = completion::extrusion_mesh(f.world_T_profile, f.polygon, f.w_min, f.w_max);
+Pose read_camera_pose(const fs::path& path) {
+  const std::vector<double> v = read_numbers(path, 16, "--camera-pose", "16 numbers: the 4 x 4 world_T_camera, row by row");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = v[std::size_t(4 * r + c)];
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0 ||
+      (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-12)
+    throw InputError("--camera-pose " + path.string() + ": not a rigid transform (expected a rotation, a translation "
+                     "and a last row 0 0 0 1)");
+  Pose pose = Pose::Identity();
+  pose.linear() = R;
+  pose.translation() = m.topRightCorner<3, 1>();
+  return pose;
+}
+
+/// The method the options name (with the legacy --symmetry switch).
+pipeline::Method chosen_method(const CompleteOptions& options) {
+  pipeline::Method method;
+  if (!pipeline::StringToMethod(options.method, &method))
+    throw InputError("--method '" + options.method + "' is not one of: " + pipeline::method_names());
+  if (options.symmetry) {
+    if (method == pipeline::Method::kSuperquadric && *options.symmetry) method = pipeline::Method::kSuperquadricSymmetry;
+    else if (method == pipeline::Method::kSuperquadricSymmetry && !*options.symmetry) method = pipeline::Method::kSuperquadric;
   }
-  io::write_cloud_ply(choice.completed, out / "completed.ply");
-  io::write_mesh_ply(mesh, out / "mesh.ply");
-  return params;
+  return method;
+}
+
+/// The completion settings and perception options of `--config` (the experiments' sections), or
+/// the defaults.
+void read_settings(const CompleteOptions& options, pipeline::CompletionSpec& spec,
+                   perception::PerceptionOptions& perception) {
+  if (!options.config) return;
+  const io::ConfigSection config = io::ConfigSection::load_file(*options.config);
+  spec = pipeline::read_completion_spec(config);
+  perception = read_perception(config);
+  // An experiment's config may be given as it is: its other sections are not for this verb.
+  for (const std::string& key : config.keys())
+    if (key != "symmetry" && key != "superquadric" && key != "extrusion" && key != "perception") config.skip(key);
+  config.check_no_unknown_keys();
+}
+
+std::optional<Plane> given_table(const CompleteOptions& options) {
+  if (options.table && options.table_file) throw InputError("--table and --table-file: give one of them");
+  if (options.table) return pipeline::checked_table(*options.table, options.viewpoint, "--table");
+  if (options.table_file) {
+    const std::vector<double> v = read_numbers(*options.table_file, 4, "--table-file", "one line 'a b c d': the plane a x + b y + c z + d = 0");
+    return pipeline::checked_table(Eigen::Vector4d(v[0], v[1], v[2], v[3]), options.viewpoint,
+                                   "--table-file " + options.table_file->string());
+  }
+  return std::nullopt;
+}
+
+/// Writes parameters.json, completed.ply and mesh.ply of one completion into `dir`.
+void write_completion(const pipeline::Completion& c, Json params, const fs::path& dir) {
+  fs::create_directories(dir);
+  const Json completion = pipeline::completion_json(c);
+  for (const auto& [key, value] : completion.as_object()) params[key] = value;
+  params["revision"] = build_info().revision;
+  if (c.completed_shape()) {
+    io::write_cloud_ply(c.completed, dir / "completed.ply");
+    if (!c.mesh.empty()) io::write_mesh_ply(c.mesh, dir / "mesh.ply");
+  }
+  write_file_atomic((dir / "parameters.json").string(), params.dump() + "\n");
+}
+
+void log_outcome(const pipeline::Completion& c, const std::string& what) {
+  if (c.status == pipeline::Status::kFailed) spdlog::error("{}: no completion: {}", what, c.reason);
+  else if (c.status == pipeline::Status::kSuspect) spdlog::warn("{}: suspect completion: {}", what, c.reason);
+  if (!c.table_known) spdlog::info("{}: no table given: no table constraint was applied", what);
+}
+
+int complete_cloud(const CompleteOptions& options, const pipeline::CompletionSpec& spec,
+                   const perception::PerceptionOptions& perception) {
+  const std::optional<Plane> table = given_table(options);
+  if (options.up && !(options.up->allFinite() && options.up->norm() > 1e-12))
+    throw InputError("--up must be a non-zero finite vector");
+  const Cloud cloud = io::read_cloud(*options.cloud);
+  const View view = pipeline::observe_cloud(cloud, options.viewpoint, table, options.up.value_or(Vec3::UnitZ()),
+                                            perception.normal_neighbours);
+  const pipeline::Completion c = pipeline::complete(view, table, spec);
+  Json params = Json::object();
+  params["cloud"] = options.cloud->string();
+  params["viewpoint"] = Json(Json::Array{options.viewpoint.x(), options.viewpoint.y(), options.viewpoint.z()});
+  const Vec3 up = view.up();
+  params["up"] = Json(Json::Array{up.x(), up.y(), up.z()});
+  write_completion(c, params, options.out);
+  log_outcome(c, options.cloud->string());
+  spdlog::info("wrote {}/parameters.json{}", options.out.string(),
+               c.completed_shape() ? (c.mesh.empty() ? ", completed.ply" : ", completed.ply, mesh.ply") : "");
+  return c.completed_shape() ? int(ExitCode::kOk) : int(ExitCode::kNoCompletion);
+}
+
+Intrinsics scene_intrinsics(const CompleteOptions& options, const Image<float>& depth) {
+  Intrinsics K;
+  if (options.intrinsics.empty()) {
+    if (depth.width != K.width || depth.height != K.height)
+      throw InputError(fmt::format("--scene {}: a {} x {} image: give --intrinsics FX,FY,CX,CY (the defaults are the "
+                                   "Kinect v1's 640 x 480)", options.scene->string(), depth.width, depth.height));
+    return K;
+  }
+  if (options.intrinsics.size() != 4) throw InputError("--intrinsics: expected FX,FY,CX,CY");
+  for (double v : options.intrinsics)
+    if (!std::isfinite(v)) throw InputError("--intrinsics: the values must be finite");
+  K.width = depth.width;
+  K.height = depth.height;
+  K.fx = options.intrinsics[0], K.fy = options.intrinsics[1], K.cx = options.intrinsics[2], K.cy = options.intrinsics[3];
+  if (!(K.fx > 0 && K.fy > 0)) throw InputError("--intrinsics: FX and FY must be > 0 pixels");
+  return K;
+}
+
+int complete_scene(const CompleteOptions& options, const pipeline::CompletionSpec& spec,
+                   const perception::PerceptionOptions& perception) {
+  if (options.table || options.table_file || options.up)
+    throw InputError("--scene finds the table itself: --table, --table-file and --up are for --cloud");
+  const Image<float> depth = io::read_depth_image(*options.scene);
+  const Intrinsics K = scene_intrinsics(options, depth);
+  const Pose world_T_camera = options.camera_pose ? read_camera_pose(*options.camera_pose) : Pose::Identity();
+  perception::Perception seen;
+  try {
+    seen = pipeline::observe_frame(depth, K, world_T_camera, perception);
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}: {}", options.scene->string(), e.what());
+    fs::create_directories(options.out);
+    Json scene = Json::object();
+    scene["scene"] = options.scene->string();
+    scene["status"] = "failed";
+    scene["reason"] = e.what();
+    write_file_atomic((options.out / "scene.json").string(), scene.dump() + "\n");
+    return int(ExitCode::kNoCompletion);
+  }
+  Json scene = Json::object();
+  scene["scene"] = options.scene->string();
+  const Plane& t = seen.table.plane;
+  scene["table_plane"] = Json(Json::Array{t.normal.x(), t.normal.y(), t.normal.z(), t.offset});
+  Json objects = Json::array();
+  bool all_completed = !seen.objects.empty();
+  for (std::size_t k = 0; k < seen.objects.size(); ++k) {
+    const View& view = seen.objects[k].view;
+    const pipeline::Completion c = pipeline::complete(view, view.table, spec);
+    const std::string folder = fmt::format("object_{}", k);
+    Json params = Json::object();
+    params["scene"] = options.scene->string();
+    params["object"] = k;
+    const Vec3& centroid = seen.objects[k].centroid;
+    params["centroid_m"] = Json(Json::Array{centroid.x(), centroid.y(), centroid.z()});
+    write_completion(c, params, options.out / folder);
+    log_outcome(c, options.scene->string() + " " + folder);
+    objects.push_back(Json(Json::Object{{"folder", folder}, {"points", view.cloud.size()},
+                                        {"status", pipeline::StatusToString(c.status)}, {"reason", c.reason}}));
+    all_completed = all_completed && c.completed_shape();
+  }
+  scene["objects"] = objects;
+  write_file_atomic((options.out / "scene.json").string(), scene.dump() + "\n");
+  if (seen.objects.empty()) spdlog::error("{}: perception found no object above the table", options.scene->string());
+  spdlog::info("{}: {} objects; wrote {}/scene.json and object_K/", options.scene->string(), seen.objects.size(),
+               options.out.string());
+  return all_completed ? int(ExitCode::kOk) : int(ExitCode::kNoCompletion);
 }
 
 }  // namespace
 
-const std::vector<CompletionMethod>& completion_methods() {
-  static const std::vector<CompletionMethod> methods = {
-      {"superquadric", "symmetry mirroring (Bohg et al. 2011) + superquadric fit (paper §III-A)", superquadric_method},
-      {"extrusion", "rotational or linear extrusion, whichever explains the normals (paper §III-B)", extrusion_method},
-  };
-  return methods;
-}
-
 int complete_command(const CompleteOptions& options) {
   return run_verb([&] {
-    const CompletionMethod* method = nullptr;
-    std::string names;
-    for (const auto& m : completion_methods()) {
-      if (m.name == options.method) method = &m;
-      names += (names.empty() ? "" : ", ") + m.name;
-    }
-    if (!method) throw InputError("--method '" + options.method + "' is not one of: " + names);
-    if (options.up.norm() < 1e-9) throw InputError("--up must not be the zero vector");
-    Cloud cloud = io::read_cloud(options.cloud);
-    if (cloud.size() < 20)
-      throw InputError(fmt::format("{}: {} points are too few to complete (at least 20 expected)",
-                                   options.cloud.string(), cloud.size()));
-    const View view = perception::view_from_cloud(cloud, options.viewpoint, options.up.normalized());
-    fs::create_directories(options.out);
-    Json params = method->run(view, options, options.out);
-    params["cloud"] = options.cloud.string();
-    params["viewpoint"] = Json(Json::Array{options.viewpoint.x(), options.viewpoint.y(), options.viewpoint.z()});
-    params["up"] = Json(Json::Array{options.up.x(), options.up.y(), options.up.z()});
-    params["revision"] = build_info().revision;
-    write_file_atomic((options.out / "parameters.json").string(), params.dump() + "\n");
-    spdlog::info("wrote {}/parameters.json, completed.ply, mesh.ply", options.out.string());
-    return int(ExitCode::kOk);
+    if (bool(options.cloud) == bool(options.scene)) throw InputError("give one of --cloud FILE or --scene FILE");
+    if (!options.viewpoint.allFinite()) throw InputError("--viewpoint must be finite");
+    pipeline::CompletionSpec spec;
+    perception::PerceptionOptions perception;
+    read_settings(options, spec, perception);
+    spec.method = chosen_method(options);
+    spec.seed = options.seed;
+    return options.cloud ? complete_cloud(options, spec, perception) : complete_scene(options, spec, perception);
   });
 }
 

@@ -9,11 +9,9 @@
 
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
-#include "app/completion_config.hpp"
 #include "app/sim_config.hpp"
-#include "completion/extrusion/extrusion.hpp"
-#include "completion/surface/surface.hpp"
 #include "eval/eval.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
 namespace {
@@ -24,13 +22,13 @@ const std::vector<std::string> kColumns{
     "object", "location", "trial", "view", "method", "kind", "points", "completed_points", "axis_angle_deg",
     "axis_offset_mm", "accuracy_mm", "accuracy_median_mm", "accuracy_p95_mm", "completeness_mm", "chamfer_l1_mm",
     "fscore_2mm", "fscore_5mm", "analysis_ms", "mesh_ms", "mesh_accuracy_mm", "mesh_completeness_mm",
-    "evaluations", "axis_start", "explained_ransac_start", "explained_table_start", "rotational_score", "linear_score", "mesh_error"};
+    "evaluations", "axis_start", "explained_ransac_start", "explained_table_start", "rotational_score", "linear_score",
+    "below_table_mm", "completed_extent_mm", "mesh_error", "digest"};
 
 /// One configuration of the extrusion pipeline; several of them make an ablation.
 struct ExtrusionVariant {
   std::string name = "extrusion";
-  completion::RotationalOptions rotational;
-  std::string mesh = "lathe";
+  pipeline::CompletionSpec spec;
 };
 
 struct AccuracySettings {
@@ -39,29 +37,24 @@ struct AccuracySettings {
   sim::SensorOptions sensor;
   sim::CutOptions cut;
   perception::PerceptionOptions perception;
-  completion::RotationalOptions rotational;
-  completion::LinearOptions linear;
-  completion::ExtrusionChoiceOptions choice;
+  pipeline::CompletionSpec completion;
   std::vector<std::string> views, methods;
-  std::string mesh = "lathe";
-  int lathe_segments = 72;
-  completion::PoissonOptions poisson;
-  std::size_t poisson_max_points = 20000;
   bool density_figures = true;
   std::size_t eval_samples = 20000;
   bool table_prior = true;
+  FrameOutputs frames;
 };
 
-/// The observed cloud and where it is, for one trial: a cut (object frame) or a perceived frame.
+/// The observed View and where it is, for one trial: a cut (object frame) or a perceived frame.
 struct Observation {
-  Cloud cloud;        // with normals
-  Mesh truth;         // ground-truth mesh in the cloud's frame
-  std::optional<Line> true_axis;  // in the cloud's frame; unknown for scanned meshes
-  Plane table{Vec3::UnitZ(), 0.0};  // the supporting plane: z = 0 of the object frame for a cut, else as perceived
+  View view;      // the cloud with normals, its viewpoint and table
+  Mesh truth;     // ground-truth mesh in the view's frame
+  std::optional<Line> true_axis;  // in the view's frame; unknown for scanned meshes
   double mid_height;  // along the true axis, for the axis offset
 };
 
-Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t, const std::string& view) {
+Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t, const std::string& view,
+                    bool write_inputs) {
   const LoadedObject& target = ctx.objects[t.object];
   const io::GroundTruth& truth = target.spec.truth;
   Observation o;
@@ -70,9 +63,14 @@ Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const Tri
   if (view == "cut") {
     RandomStream rng = ctx.stream(t, "cut");
     const sim::CutView cut = sim::cut_view(target.mesh.mesh, s.cut, s.sensor.noise, s.sensor, s.camera, rng);
-    o.cloud = perception::estimate_normals(cut.cloud.points, cut.viewpoint, s.perception.normal_neighbours);
+    Cloud points;
+    points.points = cut.cloud.points;
+    // The object frame's table, z = 0 (normal up, toward the cut's viewpoint above the object).
+    o.view = pipeline::observe_cloud(points, cut.viewpoint, Plane{Vec3::UnitZ(), 0.0}, Vec3::UnitZ(),
+                                     s.perception.normal_neighbours);
     o.truth = target.mesh.mesh;
     o.true_axis = truth.axis;
+    if (write_inputs) write_view(ctx, trial_stem(ctx, t) + "_cut", o.view);
     return o;
   }
   const TableLocation location = table_location(t.location);
@@ -80,28 +78,18 @@ Observation observe(ExperimentContext& ctx, const AccuracySettings& s, const Tri
   scene.add(target.spec.full_name(), target.mesh.mesh, location);
   const sim::RayCaster caster(scene);
   const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
-  const perception::Perception seen = perception::perceive(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
+  const perception::Perception seen = pipeline::observe_frame(frame.depth, s.camera.intrinsics, s.camera.world_T_camera, s.perception);
   const View* best = object_view(seen, frame.clean.object_id, 1);  // Scene::objects[0]
   if (!best) throw std::runtime_error("perception found no cluster on the object");
-  o.cloud = best->cloud;
-  o.table = best->table;
+  o.view = *best;
   const Pose& T = scene.objects[0].world_T_object;
   o.truth = transformed(target.mesh.mesh, T);
   if (truth.axis) o.true_axis = Line{T * truth.axis->point, T.linear() * truth.axis->direction};
-  return o;
-}
-
-// Every k-th point, so that Poisson sees at most `max_points` (revolved clouds hold 72 copies
-// of the profile: Poisson on 300k points takes 15 s and gains nothing over 20k).
-Cloud thinned(const Cloud& c, std::size_t max_points) {
-  if (max_points == 0 || c.size() <= max_points) return c;
-  const std::size_t stride = (c.size() + max_points - 1) / max_points;
-  Cloud out;
-  for (std::size_t i = 0; i < c.size(); i += stride) {
-    out.points.push_back(c.points[i]);
-    if (c.has_normals()) out.normals.push_back(c.normals[i]);
+  if (write_inputs) {
+    write_frame(ctx, trial_stem(ctx, t), frame.depth, s.camera);
+    write_view(ctx, trial_stem(ctx, t) + "_kinect", o.view);
   }
-  return out;
+  return o;
 }
 
 void set_surface_metrics(TrialRecord& r, const eval::SurfaceMetrics& m) {
@@ -140,54 +128,57 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   // The stream key has no variant: every method of a trial sees the same observation.
   Observation o;
   try {
-    o = observe(ctx, s, t, view);
+    o = observe(ctx, s, t, view, s.frames.write && method == s.methods.front());
   } catch (const std::exception& e) {
     r.status = "failed";
     r.reason = e.what();
     return r;
   }
-  r.set("points", o.cloud.size());
+  r.set("points", o.view.cloud.size());
   eval::SurfaceMetricsOptions eo;
   eo.ground_truth_samples = s.eval_samples;
   RandomStream eval_rng = ctx.stream(t, "eval");
+  const std::optional<Plane> table = s.table_prior ? std::optional<Plane>(o.view.table) : std::nullopt;
   if (method == "visible-only") {
+    pipeline::CompletionSpec spec = s.completion;
+    spec.method = pipeline::Method::kVisibleOnly;
+    const pipeline::Completion c = pipeline::complete(o.view, table, spec);
     r.set("kind", "none");
-    set_surface_metrics(r, eval::compare_to_mesh(o.cloud.points, o.truth, eval_rng, eo));
+    r.status = pipeline::StatusToString(c.status);
+    r.reason = c.reason;
+    if (c.completed_shape()) set_surface_metrics(r, eval::compare_to_mesh(c.completed.points, o.truth, eval_rng, eo));
     return r;
   }
   const ExtrusionVariant* variant = nullptr;
   for (const auto& v : s.variants)
     if (v.name == method) variant = &v;
   if (!variant) throw std::logic_error("accuracy: unknown method " + method);
-  // Every variant draws the same numbers: an ablation compares settings, not luck.
-  RandomStream rng = ctx.stream(t, "extrusion");
   // The paper's Fig. 4 for the first trial of each object and view: record the axis per evaluation.
   const bool figure = s.density_figures && t.trial == 0 && variant == &s.variants.front();
-  completion::RotationalOptions rotational_options = variant->rotational;
-  rotational_options.record_trace = figure;
-  if (s.table_prior) rotational_options.table = o.table;
-  Stopwatch analysis;
-  const completion::ExtrusionChoice choice = completion::choose_extrusion(o.cloud, rotational_options, s.linear, s.choice, rng);
-  r.set("analysis_ms", analysis.elapsed_ms());
+  pipeline::CompletionSpec spec = variant->spec;
+  spec.method = pipeline::Method::kExtrusion;
+  spec.rotational.record_trace = figure;
+  // Every variant draws the same numbers (the stream is the View's): an ablation compares settings, not luck.
+  const pipeline::Completion c = pipeline::complete(o.view, table, spec);
+  r.set("digest", c.digest);
+  r.status = pipeline::StatusToString(c.status);
+  r.reason = c.reason;
+  if (!c.extrusion) return r;  // failed before the analysis (too few points)
+  const completion::ExtrusionChoice& choice = *c.extrusion;
+  r.set("analysis_ms", c.times.analysis_ms);
   r.set("kind", choice.kind);
   r.set("rotational_score", choice.rotational_score);
   r.set("linear_score", choice.linear_score);
-  if (choice.kind == "none") {
-    r.status = "failed";
-    r.reason = "no extrusion explains the cloud (rotational: " +
-               (choice.rotational.found ? fmt::format("{:.2f} of the normals", choice.rotational_score) : choice.rotational.reason) +
-               "; linear: " + (choice.linear.found ? fmt::format("{:.2f}", choice.linear_score) : choice.linear.reason) + ")";
-    return r;
-  }
+  if (choice.kind == "none") return r;
   if (figure && choice.rotational.found && !choice.rotational.trace.empty()) {
     const auto& trace = choice.rotational.trace;
     const completion::EnergyGrid grid =
-        completion::make_energy_grid(o.cloud.points, choice.rotational.initial_axis, rotational_options.grid_cells);
+        completion::make_energy_grid(o.view.cloud.points, choice.rotational.initial_axis, spec.rotational.grid_cells);
     for (std::size_t it : {std::size_t(1), std::size_t(10), std::size_t(50)}) {
       const Line& axis_at = trace[std::min(it, trace.size()) - 1];
       const std::string file =
           fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.name, view, t.location, it);
-      io::write_density_png(completion::rotational_density(o.cloud.points, axis_at, grid), ctx.out_dir() / "figures" / file);
+      io::write_density_png(completion::rotational_density(o.view.cloud.points, axis_at, grid), ctx.out_dir() / "figures" / file);
       ctx.add_figure_file("Fig. 4: density grids", file,
                           fmt::format("{}, {} view: the (r, h) density grid at evaluation {}", ctx.objects[t.object].spec.name,
                                       view, it));
@@ -209,26 +200,21 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
     const Vec3 mid = o.true_axis->point + o.mid_height * o.true_axis->direction;
     if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
   }
-  set_surface_metrics(r, eval::compare_to_mesh(choice.completed.points, o.truth, eval_rng, eo));
+  if (!c.completed_shape()) {  // the profile could not be meshed
+    r.set("mesh_error", c.reason);
+    return r;
+  }
+  r.set("below_table_mm", c.below_table * 1e3);
+  r.set("completed_extent_mm", c.completed_extent * 1e3);
+  set_surface_metrics(r, eval::compare_to_mesh(c.completed.points, o.truth, eval_rng, eo));
   std::optional<Mesh> completed_mesh;
-  if (variant->mesh != "none") {
-    // A mesh that cannot be built (e.g. a self-intersecting profile for the lathe) leaves the
-    // cloud's metrics standing: the row says why in `mesh_error`.
-    try {
-      Stopwatch mesh_clock;
-      const Mesh m = variant->mesh == "poisson" ? completion::poisson_mesh(thinned(choice.completed, s.poisson_max_points), s.poisson, rng.next_u64())
-                     : rotational ? completion::lathe_mesh(choice.rotational.axis, choice.rotational.profile, s.lathe_segments)
-                                  : completion::extrusion_mesh(choice.linear.world_T_profile, choice.linear.polygon,
-                                                               choice.linear.w_min, choice.linear.w_max);
-      r.set("mesh_ms", mesh_clock.elapsed_ms());
-      completed_mesh = m;
-      RandomStream mesh_rng = ctx.stream(t, "eval-mesh");
-      const eval::SurfaceMetrics mm = eval::compare_meshes(m, o.truth, mesh_rng, eo);
-      r.set("mesh_accuracy_mm", mm.accuracy.mean * 1e3);
-      r.set("mesh_completeness_mm", mm.completeness.mean * 1e3);
-    } catch (const std::exception& e) {
-      r.set("mesh_error", e.what());
-    }
+  if (!c.mesh.empty()) {
+    r.set("mesh_ms", c.times.mesh_ms);
+    completed_mesh = c.mesh;
+    RandomStream mesh_rng = ctx.stream(t, "eval-mesh");
+    const eval::SurfaceMetrics mm = eval::compare_meshes(c.mesh, o.truth, mesh_rng, eo);
+    r.set("mesh_accuracy_mm", mm.accuracy.mean * 1e3);
+    r.set("mesh_completeness_mm", mm.completeness.mean * 1e3);
   }
   if (t.trial == 0 && variant == &s.variants.front() && ctx.report()) {  // like the paper's Fig. 5: the completed mesh, with what was seen
     SceneFigure f;
@@ -242,7 +228,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
     f.meshes.emplace_back(o.truth, colours::truth);
     if (completed_mesh) f.meshes.emplace_back(*completed_mesh, colours::completion);
     else f.points.emplace_back(choice.completed.points, colours::completion);
-    f.points.emplace_back(o.cloud.points, colours::observed);
+    f.points.emplace_back(o.view.cloud.points, colours::observed);
     ctx.add_figure("Figures", render_scene(f),
                    fmt::format("accuracy_{}_{}_{}.png", ctx.objects[t.object].spec.name, view, t.location),
                    fmt::format("{}, {} view{}: {} completion (orange) over the truth (green), observed points (blue)",
@@ -272,9 +258,14 @@ std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
         if (!total) continue;
         auto mean = [&](const char* c) { return results::summarize(subset, "", c, "mean").value; };
         auto median = [&](const char* c) { return results::summarize(subset, "", c, "median").value; };
-        std::size_t ok = 0;
-        for (const auto& r : subset) ok += r.status == "ok";
-        rows.push_back({group, view, method, fmt::format("{}/{}", ok, total), format_number(median("axis_angle_deg"), 2),
+        auto mean_all = [&](const char* c) {
+          return results::summarize(subset, "", c, "mean", results::SummaryRows::kCompleted).value;
+        };
+        std::size_t ok = 0, suspect = 0, failed = 0;
+        for (const auto& r : subset) ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
+        rows.push_back({group, view, method, fmt::format("{}/{}/{}", ok, suspect, failed),
+                        format_number(mean_all("accuracy_mm"), 2), format_number(mean_all("completeness_mm"), 2),
+                        format_number(median("axis_angle_deg"), 2),
                         format_number(median("axis_offset_mm"), 2), format_number(mean("accuracy_mm"), 2),
                         format_number(mean("completeness_mm"), 2), format_number(mean("chamfer_l1_mm"), 2),
                         format_number(mean("fscore_5mm"), 3), format_number(median("analysis_ms"), 1),
@@ -284,11 +275,14 @@ std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
       "# Accuracy of rotational extrusions ({})\n\n"
       "The paper (§V-A): 30 % partial clouds of rotational meshes with Kinect-like holes and noise; \"an error "
       "(distance of points to mesh) of 2mm\" (our accuracy: completed points → true mesh) and \"on average 200ms\" "
-      "of analysis. Axis errors are medians; surface metrics means over the trials with status ok; seed {}, "
+      "of analysis. Rows ok / suspect / failed (suspect: flagged by the truth-free verdict rules); accuracy and "
+      "completeness over all completed rows, then axis errors (medians) and surface metrics (means) over the rows "
+      "with status ok; seed {}, "
       "{} mesh.\n\n",
-      ctx.name(), ctx.seed(), s.variants.size() == 1 ? s.variants[0].mesh : "per-variant");
+      ctx.name(), ctx.seed(), s.variants.size() == 1 ? pipeline::ExtrusionMeshToString(s.variants[0].spec.extrusion_mesh) : "per-variant");
   {
-    const std::vector<std::string> header{"object", "view", "method", "ok", "axis (deg)", "axis (mm)", "accuracy (mm)",
+    const std::vector<std::string> header{"object", "view", "method", "ok/suspect/failed", "accuracy all (mm)",
+                                 "completeness all (mm)", "axis (deg)", "axis (mm)", "accuracy (mm)",
                                  "completeness (mm)", "Chamfer-L1 (mm)", "F@5mm", "analysis (ms)", "mesh (ms)",
                                  "paper"};
     md += results::markdown_table(header, rows);
@@ -354,21 +348,15 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   s.methods = a.strings("methods", {"extrusion", "visible-only"}, "extrusion and/or visible-only (the observed points alone)");
   for (const auto& m : s.methods)
     if (m != "extrusion" && m != "visible-only") a.fail("methods", "'" + m + "' is not one of extrusion, visible-only");
-  s.mesh = a.string("mesh", "lathe", "mesh of the completion: lathe (the profile revolved, or the prism of a linear "
-                    "extrusion), poisson (CGAL) or none",
-                    {"lathe", "poisson", "none"});
-  s.lathe_segments = int(a.integer("lathe_segments", 72, "facets around the axis of the lathe mesh", 8, 4096));
   s.density_figures = a.boolean("density_figures", true, "write the (r, h) density grid at evaluations 1, 10 and 50 "
                                 "of the first trial of each object and view (the paper's Fig. 4)");
-  s.poisson_max_points = std::size_t(a.integer("poisson_max_points", 20000,
-      "Poisson meshes a completed cloud thinned to at most this many points (0: all)", 0, 100000000));
-  s.table_prior = a.boolean("table_prior", true, "objects stand on the table: a rotational profile's walls "
-                            "continue down to it (z = 0 of a cut's object frame, the perceived table of a frame)");
+  s.table_prior = a.boolean("table_prior", true, "the table is known, as a user with a table plane has it (z = 0 of a "
+                            "cut's object frame, the perceived table of a frame); false: completed without it");
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
-  read_extrusion(config, s.rotational, s.choice);
-  const completion::RotationalOptions& ro = s.rotational;
+  s.completion = pipeline::read_completion_spec(config);
+  s.frames = read_frame_outputs(config);
   // Ablation: named variants of the extrusion settings, each reported as its own method.
-  const ExtrusionVariant base{"extrusion", ro, s.mesh};
+  const ExtrusionVariant base{"extrusion", s.completion};
   for (const auto& item : a.list("ablation", "named variants of the extrusion pipeline: {name, energy, grid_cells, "
                                  "max_evaluations, table_start, mesh}; each replaces the method `extrusion`")) {
     if (item.scalar()) item.fail("", "expected a mapping {name, energy, grid_cells, max_evaluations, table_start, mesh}");
@@ -377,13 +365,16 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
     if (v.name == "visible-only") item.fail("name", "'visible-only' is the name of the reference method");
     for (const auto& other : s.variants)
       if (other.name == v.name) item.fail("name", "'" + v.name + "' appears twice");
-    v.rotational.energy = item.string("energy", base.rotational.energy, "grid or kde", {"grid", "kde"});
-    v.rotational.grid_cells = int(item.integer("grid_cells", base.rotational.grid_cells, "cells a side of the density grid", 2, 1000));
-    v.rotational.hill_climbing.max_evaluations = int(item.integer("max_evaluations", base.rotational.hill_climbing.max_evaluations,
+    completion::RotationalOptions& ro = v.spec.rotational;
+    ro.energy = item.string("energy", ro.energy, "grid or kde", {"grid", "kde"});
+    ro.grid_cells = int(item.integer("grid_cells", ro.grid_cells, "cells a side of the density grid", 2, 1000));
+    ro.hill_climbing.max_evaluations = int(item.integer("max_evaluations", ro.hill_climbing.max_evaluations,
         "hill-climbing evaluations (0: the RANSAC axis alone)", 0, 10000000));
-    v.rotational.table_start = item.boolean("table_start", base.rotational.table_start,
+    ro.table_start = item.boolean("table_start", ro.table_start,
         "also refine from the table normal (false with max_evaluations 0: the RANSAC axis alone)");
-    v.mesh = item.string("mesh", base.mesh, "lathe, poisson or none", {"lathe", "poisson", "none"});
+    const std::string mesh = item.string("mesh", pipeline::ExtrusionMeshToString(v.spec.extrusion_mesh),
+                                         "lathe, poisson or none", {"lathe", "poisson", "none"});
+    pipeline::StringToExtrusionMesh(mesh, &v.spec.extrusion_mesh);
     s.variants.push_back(v);
   }
   if (s.variants.empty()) s.variants.push_back(base);
@@ -393,7 +384,6 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
     for (const auto& v : s.variants) methods.push_back(v.name);
   }
   s.methods = methods;
-  s.linear.table = Plane{Vec3::UnitZ(), 0.0};
   return [s](ExperimentContext& ctx) {
     std::vector<std::string> variants;
     for (const auto& v : s.views)
@@ -415,6 +405,13 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
           auto e = results::summarize(subset, group, metric, "mean");
           if (e.count) ctx.summaries.push_back(e);
         }
+        for (const char* metric : {"accuracy_mm", "completeness_mm"}) {
+          auto e = results::summarize(subset, group + "-completed", metric, "mean", results::SummaryRows::kCompleted);
+          if (e.count) ctx.summaries.push_back(e);
+        }
+        std::size_t suspect = 0;
+        for (const auto& r : subset) suspect += r.status == "suspect";
+        ctx.summaries.push_back({group, "suspect_trials", "value", double(suspect), subset.size()});
         for (const char* metric : {"axis_angle_deg", "axis_offset_mm"}) {
           auto e = results::summarize(subset, group, metric, "median");
           if (e.count) ctx.summaries.push_back(e);

@@ -30,10 +30,6 @@ struct SimulateSettings {
   bool figures = true, clouds = true;
 };
 
-std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t) {
-  return fmt::format("{}_{}_t{}", ctx.objects[t.object].spec.name, t.location, t.trial);
-}
-
 TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, const std::vector<LoadedObject>& clutter,
                          const TrialSpec& t) {
   const LoadedObject& target = ctx.objects[t.object];

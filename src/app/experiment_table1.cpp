@@ -11,11 +11,9 @@
 
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
-#include "app/completion_config.hpp"
 #include "app/sim_config.hpp"
-#include "completion/superquadric/superquadric.hpp"
-#include "completion/symmetry/symmetry.hpp"
 #include "eval/eval.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
 namespace {
@@ -25,7 +23,8 @@ using results::TrialRecord;
 const std::vector<std::string> kColumns{
     "object", "paper_object", "location", "trial", "input", "points", "observed_points", "fit_ms", "symmetry_ms",
     "accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm", "iterations", "size_a_mm", "size_b_mm",
-    "size_c_mm", "e1", "e2", "delta1_px", "delta2_mm", "symmetry_found"};
+    "size_c_mm", "e1", "e2", "delta1_px", "delta2_mm", "symmetry_found", "kind", "observed_extent_mm",
+    "completed_extent_mm", "below_table_mm", "converged", "digest"};
 
 /// The paper's Table I (seconds), per object: P1..P5 and the printed average.
 struct PaperRow {
@@ -47,9 +46,8 @@ struct Table1Settings {
   sim::KinectCamera camera;
   sim::SensorOptions sensor;
   perception::PerceptionOptions perception;
-  completion::SymmetryOptions symmetry;
-  completion::SuperquadricOptions superquadric;
-  double size_max_factor = 1.5;
+  pipeline::CompletionSpec completion;  // the method is set per input
+  FrameOutputs frames;
   std::size_t eval_samples = 20000;
   std::vector<std::string> inputs;
   std::vector<std::string> paper_names;  // parallel to the config's objects (may be empty)
@@ -87,35 +85,32 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
     r.reason = "perception found no cluster on the object";
     return r;
   }
-  const Box3 observed_box = bounding_box(view->cloud.points);
-  completion::SuperquadricOptions sq = s.superquadric;
-  sq.size_max = s.size_max_factor * observed_box.extents().maxCoeff();  // same bound for both inputs
-  sq.table = view->table;
+  if (s.frames.write && t.variant == s.inputs.front()) write_frame(ctx, trial_stem(ctx, t), frame.depth, s.camera);
+  pipeline::CompletionSpec spec = s.completion;
+  spec.method = t.variant == "symmetry" ? pipeline::Method::kSuperquadricSymmetry : pipeline::Method::kSuperquadric;
+  const pipeline::Completion c = pipeline::complete(*view, view->table, spec);
   r.set("observed_points", view->cloud.size());
-
-  Stopwatch clock;
-  std::vector<Vec3> input = view->cloud.points;
-  std::vector<Vec3> mirrored;
-  double symmetry_ms = 0;
-  if (t.variant == "symmetry") {
-    const completion::SymmetryResult sym = completion::find_symmetry(*view, s.symmetry);
-    symmetry_ms = clock.elapsed_ms();
-    r.set("delta1_px", sym.delta1_px);
-    r.set("delta2_mm", sym.delta2 * 1e3);
-    r.set("symmetry_found", sym.found);
-    if (sym.found) input = sym.completed.points, mirrored = sym.mirrored.points;
+  r.set("kind", pipeline::KindToString(c.kind));
+  r.set("digest", c.digest);
+  r.status = pipeline::StatusToString(c.status);
+  r.reason = c.reason;
+  if (c.symmetry) {
+    r.set("delta1_px", c.symmetry->delta1_px);
+    r.set("delta2_mm", c.symmetry->delta2 * 1e3);
+    r.set("symmetry_found", c.symmetry->found);
   }
-  const completion::SuperquadricFit fit = completion::fit_superquadric(input, sq);
-  const double fit_ms = clock.elapsed_ms();
-
+  if (!c.completed_shape()) return r;
+  const completion::SuperquadricFit& fit = *c.superquadric;
+  const std::size_t input_points = c.kind == pipeline::Kind::kSuperquadricMirrored ? c.symmetry->completed.size()
+                                                                                    : view->cloud.size();
   const Mesh truth = transformed(target.mesh.mesh, scene.objects[0].world_T_object);
   RandomStream eval_rng = ctx.stream(t, "eval");
   eval::SurfaceMetricsOptions eo;
   eo.ground_truth_samples = s.eval_samples;
-  const eval::SurfaceMetrics m = eval::compare_meshes(completion::mesh_superquadric(fit.shape, 64), truth, eval_rng, eo);
-  r.set("points", input.size());
-  r.set("fit_ms", fit_ms);
-  r.set("symmetry_ms", symmetry_ms);
+  const eval::SurfaceMetrics m = eval::compare_meshes(c.mesh, truth, eval_rng, eo);
+  r.set("points", input_points);
+  r.set("fit_ms", c.times.symmetry_ms + c.times.fit_ms);  // the paper's time includes the plane search
+  r.set("symmetry_ms", c.times.symmetry_ms);
   r.set("accuracy_mm", m.accuracy.mean * 1e3);
   r.set("completeness_mm", m.completeness.mean * 1e3);
   r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
@@ -126,10 +121,11 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
   r.set("size_c_mm", fit.shape.size.z() * 1e3);
   r.set("e1", fit.shape.e1);
   r.set("e2", fit.shape.e2);
-  if (!fit.converged) {
-    r.status = "failed";
-    r.reason = "superquadric fit did not converge: " + fit.message;
-  }
+  r.set("converged", fit.converged);
+  r.set("observed_extent_mm", c.observed_extent * 1e3);
+  r.set("completed_extent_mm", c.completed_extent * 1e3);
+  r.set("below_table_mm", c.below_table * 1e3);
+  const std::vector<Vec3>* mirrored = c.kind == pipeline::Kind::kSuperquadricMirrored ? &c.symmetry->mirrored.points : nullptr;
   if (ctx.report() && t.trial == 0 && t.location == ctx.locations.front()) {
     SceneFigure f;
     const Box3 box = bounding_box(truth.vertices);
@@ -138,10 +134,10 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
     f.width = 800;
     f.height = 600;
     f.direction = Vec3(0.3, 1.0, 0.7);  // from the robot's left: the mirrored back half shows
-    f.meshes.emplace_back(completion::mesh_superquadric(fit.shape, 64), colours::completion);
+    f.meshes.emplace_back(c.mesh, colours::completion);
     f.meshes.emplace_back(truth, colours::truth);
     f.points.emplace_back(view->cloud.points, colours::observed);
-    if (!mirrored.empty()) f.points.emplace_back(mirrored, colours::mirrored);
+    if (mirrored) f.points.emplace_back(*mirrored, colours::mirrored);
     std::lock_guard<std::mutex> lock(fig2.mutex);
     fig2.panels[target.spec.name][t.variant] = render_scene(f);
   }
@@ -160,23 +156,20 @@ std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
     std::map<std::string, double> avg_s;
     for (const auto& input : s.inputs) {
       std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), input};
-      double sum = 0, acc = 0, comp = 0;
-      int n = 0, nm = 0;
+      // Times per placement over every completed row (ok and suspect: the paper timed every fit);
+      // accuracy and completeness over all completed rows and over the ok rows.
+      double sum = 0;
+      int n = 0;
+      std::vector<TrialRecord> rows_of_input;
+      for (const auto& r : ctx.records)
+        if (r.text("object") == name && r.text("input") == input) rows_of_input.push_back(r);
       for (const auto& p : placements) {
-        double ms = std::nan(""), a = std::nan(""), c = std::nan("");
-        int count = 0;
-        for (const auto& r : ctx.records)
-          if (r.text("object") == name && r.text("location") == p &&
-              r.text("input") == input && r.status == "ok") {
-            ms = (std::isnan(ms) ? 0 : ms) + r.number("fit_ms");
-            a = (std::isnan(a) ? 0 : a) + r.number("accuracy_mm");
-            c = (std::isnan(c) ? 0 : c) + r.number("completeness_mm");
-            ++count;
-          }
-        if (count) ms /= count, a /= count, c /= count;
+        std::vector<TrialRecord> at;
+        for (const auto& r : rows_of_input)
+          if (r.text("location") == p) at.push_back(r);
+        const double ms = results::summarize(at, "", "fit_ms", "mean", results::SummaryRows::kCompleted).value;
         row.push_back(format_number(ms / 1000.0, 3));
         if (!std::isnan(ms)) sum += ms, ++n;
-        if (!std::isnan(a)) acc += a, comp += c, ++nm;
       }
       const double avg = n ? sum / n / 1000.0 : std::nan("");
       avg_s[input] = avg;
@@ -190,8 +183,16 @@ std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
       } else {
         row.push_back("–");
       }
-      row.push_back(format_number(nm ? acc / nm : std::nan(""), 2));
-      row.push_back(format_number(nm ? comp / nm : std::nan(""), 2));
+      int ok = 0, suspect = 0, failed = 0;
+      for (const auto& r : rows_of_input) ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
+      row.push_back(fmt::format("{}/{}/{}", ok, suspect, failed));
+      auto mean = [&](const char* metric, results::SummaryRows which) {
+        return format_number(results::summarize(rows_of_input, "", metric, "mean", which).value, 2);
+      };
+      row.push_back(mean("accuracy_mm", results::SummaryRows::kCompleted));
+      row.push_back(mean("completeness_mm", results::SummaryRows::kCompleted));
+      row.push_back(mean("accuracy_mm", results::SummaryRows::kOk));
+      row.push_back(mean("completeness_mm", results::SummaryRows::kOk));
       rows.push_back(row);
     }
     // Time ratio symmetry / plain, ours and the paper's (from its five values).
@@ -206,22 +207,24 @@ std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
       } else {
         row.push_back("–");
       }
-      row.push_back("");
-      row.push_back("");
+      for (int k = 0; k < 5; ++k) row.push_back("");
       rows.push_back(row);
     }
   }
   std::string md = fmt::format(
       "# Table I: superquadric fitting times ({})\n\n"
       "Fit time in seconds per placement (the `symmetry` time includes the mirror-plane search, as in the "
-      "paper), our average, the paper's average, and the mean accuracy (fitted surface → true mesh) and "
-      "completeness (true surface → fitted mesh) in mm over the placements. Simulated Kinect, noise model `{}`, "
-      "seed {}; {}.\n\n",
+      "paper) over every completed row, our average, the paper's average; rows ok / suspect / failed (a suspect "
+      "completion is one the truth-free verdict rules flag: a half-axis at its bound, more than 5 mm below the "
+      "table, or larger than twice the observed extent); the mean accuracy (fitted surface → true mesh) and "
+      "completeness (true surface → fitted mesh) in mm over all completed rows and over the ok rows. Simulated "
+      "Kinect, noise model `{}`, seed {}; {}.\n\n",
       ctx.name(), s.sensor.noise.model, ctx.seed(),
       ctx.threads() == 1 ? "one trial at a time" : fmt::format("{} threads: times are wall-clock while other trials run", ctx.threads()));
   {
     const std::vector<std::string> header{"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
-                                 "paper avg (s)", "accuracy (mm)", "completeness (mm)"};
+                                 "paper avg (s)", "ok/suspect/failed", "accuracy all (mm)", "completeness all (mm)",
+                                 "accuracy ok (mm)", "completeness ok (mm)"};
     md += results::markdown_table(header, rows);
     ctx.add_table("Table I", "Fit times per placement and their average beside the paper's (table1.md).", header, rows);
   }
@@ -239,9 +242,8 @@ std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
       for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
         std::vector<results::TrialRecord> subset;
         for (const auto& r : ctx.records)
-          if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("input") == input && r.status == "ok")
-            subset.push_back(r);
-        ours.push_back(results::summarize(subset, "", "fit_ms", "mean").value / 1000.0);
+          if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("input") == input) subset.push_back(r);
+        ours.push_back(results::summarize(subset, "", "fit_ms", "mean", results::SummaryRows::kCompleted).value / 1000.0);
         const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
         const auto pr = paper_table1().find(paper);
         double avg = std::nan("");
@@ -271,8 +273,8 @@ std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& 
   s.camera = read_camera(config);
   s.sensor = read_sensor(config);
   s.perception = read_perception(config);
-  s.symmetry = read_symmetry(config);
-  s.superquadric = read_superquadric(config, s.size_max_factor);
+  s.completion = pipeline::read_completion_spec(config);
+  s.frames = read_frame_outputs(config);
   const io::ConfigSection t = config.section("table1", "options of the Table I experiment");
   s.inputs = t.strings("inputs", {"symmetry", "plain"}, "inputs to the fit: symmetry (mirrored cloud) and/or plain");
   for (const auto& i : s.inputs)
@@ -305,7 +307,12 @@ std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& 
       for (const char* metric : {"accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm"}) {
         auto e = summarize(subset, input, metric, "mean");
         if (e.count) ctx.summaries.push_back(e);
+        auto all = summarize(subset, input + "-completed", metric, "mean", results::SummaryRows::kCompleted);
+        if (all.count) ctx.summaries.push_back(all);
       }
+      std::size_t suspect = 0;
+      for (const auto& r : subset) suspect += r.status == "suspect";
+      ctx.summaries.push_back({input, "suspect_trials", "value", double(suspect), subset.size()});
       auto e = summarize(subset, input, "fit_ms", "median");
       if (e.count) ctx.summaries.push_back(e);
     }

@@ -10,12 +10,11 @@
 #include <map>
 #include <mutex>
 
-#include "app/completion_config.hpp"
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
 #include "app/sim_config.hpp"
-#include "completion/surface/surface.hpp"
 #include "grasp/grasp.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
 namespace {
@@ -24,7 +23,7 @@ using results::TrialRecord;
 
 const std::vector<std::string> kColumns{
     "object", "paper_object", "location", "method", "trial", "execution", "sigma_scale", "kind", "points",
-    "completed_x_mm", "completed_y_mm", "completed_z_mm", "hollow",
+    "completed_x_mm", "completed_y_mm", "completed_z_mm", "hollow", "completion_status", "completion_reason",
     "grasps", "seeds", "candidates", "rejected", "success", "failure", "width_mm", "moment_arm_mm", "manipulability_initial",
     "manipulability_final", "search_moves", "completion_ms", "plan_ms", "search_ms"};
 
@@ -47,17 +46,11 @@ struct Table2Settings {
   sim::KinectCamera camera;
   sim::SensorOptions sensor;
   perception::PerceptionOptions perception;
-  completion::SymmetryOptions symmetry;
-  completion::SuperquadricOptions superquadric;
-  double size_max_factor = 1.5;
-  completion::RotationalOptions rotational;
-  completion::LinearOptions linear;
-  completion::ExtrusionChoiceOptions choice;
+  pipeline::CompletionSpec completion;  // the method is set per cell
   std::vector<ClutterSpec> clutter;
   std::vector<std::string> methods, paper_names;
   int executions = 20;
   std::vector<double> sigma_scales{1.0};
-  int lathe_segments = 72;
   grasp::PlannerOptions planner;
   grasp::SearchOptions search;
   grasp::ExecutionOptions execution;
@@ -76,67 +69,6 @@ Mesh clutter_box(const Cloud& cloud, double table_z, double margin) {
                                  b.max.z() + margin - table_z);
   for (Vec3& v : m.vertices) v.z() += table_z;
   return m;
-}
-
-struct Completed {
-  Mesh mesh;
-  grasp::GraspFamily family;
-  std::string kind;
-  bool hollow = false;  ///< a rotational profile with an inner wall
-  bool superquadric = false;
-  Pose world_T_shape = Pose::Identity();
-  Vec3 half_extents = Vec3::Zero();
-};
-
-Completed complete_view(const View& view, const Table2Settings& s, const std::string& method, RandomStream& rng) {
-  Completed c;
-  if (method == "superquadric") {
-    std::vector<Vec3> input = view.cloud.points;
-    const completion::SymmetryResult sym = completion::find_symmetry(view, s.symmetry);
-    if (sym.found) input = sym.completed.points;
-    completion::SuperquadricOptions sq = s.superquadric;
-    sq.size_max = s.size_max_factor * bounding_box(view.cloud.points).extents().maxCoeff();
-    sq.table = view.table;
-    const completion::SuperquadricFit fit = completion::fit_superquadric(input, sq);
-    c.mesh = completion::mesh_superquadric(fit.shape, 64);
-    c.kind = sym.found ? "superquadric+mirror" : "superquadric";
-    c.superquadric = true;
-    c.world_T_shape = fit.shape.world_T_sq;
-    c.half_extents = fit.shape.size;
-    return c;
-  }
-  completion::LinearOptions linear = s.linear;
-  linear.table = view.table;
-  completion::RotationalOptions rotational = s.rotational;
-  rotational.table = view.table;  // objects stand on the table (RotationalOptions::table)
-  const completion::ExtrusionChoice choice = completion::choose_extrusion(view.cloud, rotational, linear, s.choice, rng);
-  c.kind = choice.kind;
-  if (choice.kind == "none")
-    throw std::runtime_error(fmt::format("no extrusion explains the cloud (rotational {:.2f}, linear {:.2f} of the normals)",
-                                         choice.rotational_score, choice.linear_score));
-  if (choice.kind == "rotational") {
-    const auto& f = choice.rotational;
-    c.mesh = completion::lathe_mesh(f.axis, f.profile, s.lathe_segments);
-    c.hollow = f.hollow;
-
-
-    c.family.kind = grasp::GraspFamily::Kind::rotational;
-    c.family.axis = Line{f.axis.point, f.axis.direction.normalized()};
-    c.family.alpha_min = std::numeric_limits<double>::infinity();
-    c.family.alpha_max = -std::numeric_limits<double>::infinity();
-    for (const Vec2& p : f.profile) {
-      c.family.alpha_min = std::min(c.family.alpha_min, p.y());
-      c.family.alpha_max = std::max(c.family.alpha_max, p.y());
-    }
-  } else {
-    const auto& f = choice.linear;
-    c.mesh = completion::extrusion_mesh(f.world_T_profile, f.polygon, f.w_min, f.w_max);
-    c.family.kind = grasp::GraspFamily::Kind::linear;
-    c.family.axis = Line{f.world_T_profile.translation(), f.world_T_profile.linear().col(2)};
-    c.family.alpha_min = f.w_min;
-    c.family.alpha_max = f.w_max;
-  }
-  return c;
 }
 
 /// One cell: perceive, complete, plan once; then every execution. Returns the execution rows (or
@@ -174,16 +106,14 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
   if (!view) return failed("perception found no cluster on the object");
   base.set("points", view->cloud.size());
 
-  RandomStream completion_rng = ctx.stream(t, "extrusion");
-  Stopwatch clock;
-  Completed completed;
-  try {
-    completed = complete_view(*view, s, method, completion_rng);
-  } catch (const std::exception& e) {
-    return failed(std::string("completion: ") + e.what());
-  }
-  base.set("completion_ms", clock.elapsed_ms());
-  base.set("kind", completed.kind);
+  pipeline::CompletionSpec spec = s.completion;
+  spec.method = method == "superquadric" ? pipeline::Method::kSuperquadricSymmetry : pipeline::Method::kExtrusion;
+  const pipeline::Completion completed = pipeline::complete(*view, view->table, spec);
+  if (!completed.completed_shape()) return failed("completion: " + completed.reason);
+  base.set("completion_ms", completed.times.total_ms);
+  base.set("kind", pipeline::KindToString(completed.kind));
+  base.set("completion_status", pipeline::StatusToString(completed.status));
+  base.set("completion_reason", completed.reason);
   const Vec3 extent = bounding_box(completed.mesh.vertices).extents();  // world axes: a first look at the fit's size
   base.set("completed_x_mm", extent.x() * 1e3);
   base.set("completed_y_mm", extent.y() * 1e3);
@@ -207,7 +137,8 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
   const grasp::GraspPlanner planner(completed.mesh, planned_obstacles, s.planner, &arm);
   RandomStream plan_rng = ctx.stream(t, "grasp");
   const grasp::GraspPlan plan = completed.superquadric
-                                    ? planner.plan_superquadric(completed.world_T_shape, completed.half_extents)
+                                    ? planner.plan_superquadric(completed.superquadric->shape.world_T_sq,
+                                                                completed.superquadric->shape.size)
                                     : planner.plan(completed.family, plan_rng);
   base.set("grasps", plan.grasps.size());
   base.set("seeds", plan.seeds.size());
@@ -475,14 +406,7 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
   s.camera = read_camera(config);
   s.sensor = read_sensor(config);
   s.perception = read_perception(config);
-  s.symmetry = read_symmetry(config);
-  // Table II scenes stand objects on the perceived table: the superquadric rests on it and
-  // touches it (without the prior a partial view of a flat soap bar fits a shape 5 times its height).
-  completion::SuperquadricOptions sq_defaults;
-  sq_defaults.rest_on_table = true;
-  sq_defaults.table_contact = true;
-  s.superquadric = read_superquadric(config, s.size_max_factor, sq_defaults);
-  read_extrusion(config, s.rotational, s.choice);
+  s.completion = pipeline::read_completion_spec(config);
   s.clutter = read_clutter(config);
   const io::ConfigSection t = config.section("table2", "options of the Table II experiment");
   s.methods = t.strings("methods", {"extrusion", "superquadric"}, "completion methods: extrusion and/or superquadric");
@@ -494,7 +418,6 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
     if (!p.empty() && !paper_table2().count(p)) t.fail("paper", "'" + p + "' is not one of creamer, dove, roll, micro");
   s.executions = int(t.integer("executions", 20, "simulated executions per planned scene, each with its own "
                                "calibration error and search start", 1, 100000));
-  s.lathe_segments = int(t.integer("lathe_segments", 72, "facets around the axis of a rotational completion's mesh", 8, 4096));
   s.clutter_margin = t.number("clutter_margin", s.clutter_margin, "perceived clutter is planned around as its box "
                               "grown by this, m", 0.0, 0.1);
 

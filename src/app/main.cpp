@@ -50,15 +50,37 @@ int main(int argc, char** argv) {
                                           "else ../shared/meshes)");
 
   app::CompleteOptions complete;
-  std::vector<double> viewpoint, up;
-  std::string symmetry = "on";
-  auto* complete_cmd = cli.add_subcommand("complete", "complete a cloud from a file (PLY, PCD or text x y z [nx ny nz])");
-  complete_cmd->add_option("--cloud", complete.cloud, "the partial cloud")->required()->check(CLI::ExistingFile);
-  complete_cmd->add_option("--method", complete.method, "completion method: superquadric | extrusion");
-  complete_cmd->add_option("--symmetry", symmetry, "mirror before fitting: on | off")->check(CLI::IsMember({"on", "off"}));
+  std::vector<double> viewpoint, up, table;
+  std::string symmetry, cloud_path, scene_path, table_file, complete_config, camera_pose;
+  long long complete_seed = 1;
+  auto* complete_cmd = cli.add_subcommand(
+      "complete", "complete a cloud from a file (PLY, PCD or text x y z [nx ny nz]) or every object of a depth frame; "
+                  "exit 0 with a completion, 4 when the method could not complete the cloud, 2 for bad input");
+  complete_cmd->add_option("--cloud", cloud_path, "the object's partial cloud")->check(CLI::ExistingFile);
+  complete_cmd->add_option("--scene", scene_path, "a depth frame (16-bit PNG in mm or 32-bit float TIFF in m): the "
+                           "table and the objects are found by the perception stage, each object completed")
+      ->check(CLI::ExistingFile);
+  complete_cmd->add_option("--method", complete.method,
+                           "superquadric | superquadric+symmetry (default) | extrusion | visible-only");
+  complete_cmd->add_option("--symmetry", symmetry, "legacy switch: on turns superquadric into superquadric+symmetry, "
+                           "off the reverse")->check(CLI::IsMember({"on", "off"}));
   complete_cmd->add_option("--viewpoint", viewpoint, "sensor position X,Y,Z in the cloud's frame (default 0,0,0)")
       ->delimiter(',')->expected(3);
-  complete_cmd->add_option("--up", up, "table normal X,Y,Z in the cloud's frame (default 0,0,1)")->delimiter(',')->expected(3);
+  complete_cmd->add_option("--up", up, "table normal X,Y,Z when no table plane is given (default 0,0,1); the "
+                           "table is then unknown and no table constraint is applied")->delimiter(',')->expected(3);
+  complete_cmd->add_option("--table", table, "the table plane A,B,C,D (a x + b y + c z + d = 0) in the cloud's frame "
+                           "and units, normal toward the viewpoint")->delimiter(',')->expected(4);
+  complete_cmd->add_option("--table-file", table_file, "file with one line 'a b c d': the table plane, as --table")
+      ->check(CLI::ExistingFile);
+  complete_cmd->add_option("--config", complete_config, "YAML with the sections symmetry, superquadric, extrusion, "
+                           "perception (an experiment's config may be given; its other sections are ignored)")
+      ->check(CLI::ExistingFile);
+  complete_cmd->add_option("--intrinsics", complete.intrinsics, "FX,FY,CX,CY of a --scene in pixels (default the "
+                           "Kinect v1's 525,525,320,240 at 640 x 480)")->delimiter(',')->expected(4);
+  complete_cmd->add_option("--camera-pose", camera_pose, "file with the 4 x 4 world_T_camera of a --scene, row by "
+                           "row (default identity: the camera frame)")->check(CLI::ExistingFile);
+  complete_cmd->add_option("--seed", complete_seed, "seed of the completion's random stream (default 1)")
+      ->check(CLI::NonNegativeNumber);
   complete_cmd->add_option("-o,--out", complete.out, "output folder")->required();
 
   app::GraspOptions grasp;
@@ -144,9 +166,16 @@ int main(int argc, char** argv) {
     return app::grasp_command(grasp);
   }
   if (*complete_cmd) {
-    complete.symmetry = symmetry == "on";
+    if (!symmetry.empty()) complete.symmetry = symmetry == "on";
+    if (!cloud_path.empty()) complete.cloud = cloud_path;
+    if (!scene_path.empty()) complete.scene = scene_path;
+    if (!table_file.empty()) complete.table_file = table_file;
+    if (!complete_config.empty()) complete.config = complete_config;
+    if (!camera_pose.empty()) complete.camera_pose = camera_pose;
     if (viewpoint.size() == 3) complete.viewpoint = Vec3(viewpoint[0], viewpoint[1], viewpoint[2]);
     if (up.size() == 3) complete.up = Vec3(up[0], up[1], up[2]);
+    if (table.size() == 4) complete.table = Eigen::Vector4d(table[0], table[1], table[2], table[3]);
+    complete.seed = std::uint64_t(complete_seed);
     return app::complete_command(complete);
   }
   return int(ExitCode::kInternal);

@@ -196,11 +196,12 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
 
     work(ctx);
 
-    std::size_t failed = 0;
-    for (const auto& r : ctx.records) failed += r.status == "failed";
+    std::size_t failed = 0, suspect = 0;
+    for (const auto& r : ctx.records) failed += r.status == "failed", suspect += r.status == "suspect";
     ctx.summaries.push_back({"all", "failed_trials", "value", double(failed), ctx.records.size()});
+    ctx.summaries.push_back({"all", "suspect_trials", "value", double(suspect), ctx.records.size()});
     ctx.summaries.push_back({"all", "ok_fraction", "value",
-                             ctx.records.empty() ? 0.0 : double(ctx.records.size() - failed) / double(ctx.records.size()),
+                             ctx.records.empty() ? 0.0 : double(ctx.records.size() - failed - suspect) / double(ctx.records.size()),
                              ctx.records.size()});
     results::RunInfo run{name, experiment_name, options.config.string(), config.text(), seed, threads, wall.elapsed_ms()};
     ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
@@ -209,7 +210,7 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     for (const auto& r : ctx.records)
       if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.text("object"),
                                               r.text("location"), r.number("trial"), r.reason);
-    spdlog::info("{} trials, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), failed, run.wall_ms,
+    spdlog::info("{} trials, {} suspect, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), suspect, failed, run.wall_ms,
                  fmt::join(ctx.outputs(), ", "));
     return int(ExitCode::kOk);
   }

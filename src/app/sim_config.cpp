@@ -1,6 +1,8 @@
 // Config readers for the simulated sensor, shared by every experiment that renders views.
 #include "app/sim_config.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace symgrasp::app {
@@ -84,6 +86,42 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config) {
   o.normal_neighbours = int(p.integer("normal_neighbours", o.normal_neighbours, "k nearest neighbours for normals", 3, 1000));
   o.voxel_size = p.number("voxel_size", o.voxel_size, "voxel downsampling of object clouds, m (0: none)", 0.0, 1.0);
   return o;
+}
+
+std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t) {
+  return fmt::format("{}_{}_t{}", ctx.objects[t.object].spec.name, t.location, t.trial);
+}
+
+FrameOutputs read_frame_outputs(const io::ConfigSection& config) {
+  const io::ConfigSection out = config.section("outputs", "which files each trial writes");
+  FrameOutputs o;
+  o.write = out.boolean("inputs", o.write, "each trial's input to the completion: frames/ (depth TIFF and camera "
+                        "pose) or views/ (cloud, table, viewpoint), for bench complete --scene or --cloud");
+  return o;
+}
+
+namespace {
+std::string pose_text(const Pose& T) {
+  std::string text;
+  const Eigen::Matrix4d m = T.matrix();
+  for (int r = 0; r < 4; ++r) text += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", m(r, 0), m(r, 1), m(r, 2), m(r, 3));
+  return text;
+}
+}  // namespace
+
+void write_frame(ExperimentContext& ctx, const std::string& stem, const Image<float>& depth, const sim::KinectCamera& camera) {
+  io::write_depth_tiff(depth, ctx.out_dir() / "frames" / (stem + "_depth.tiff"));
+  write_file_atomic((ctx.out_dir() / "frames" / (stem + "_camera.txt")).string(), pose_text(camera.world_T_camera));
+}
+
+void write_view(ExperimentContext& ctx, const std::string& stem, const View& view) {
+  io::write_cloud_ply(view.cloud, ctx.out_dir() / "views" / (stem + ".ply"), io::PlyPrecision::kDouble);
+  const Plane& t = view.table;
+  write_file_atomic((ctx.out_dir() / "views" / (stem + "_table.txt")).string(),
+                    fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", t.normal.x(), t.normal.y(), t.normal.z(), t.offset));
+  const Vec3 v = view.viewpoint();
+  write_file_atomic((ctx.out_dir() / "views" / (stem + "_viewpoint.txt")).string(),
+                    fmt::format("{:.17g},{:.17g},{:.17g}\n", v.x(), v.y(), v.z()));
 }
 
 const View* object_view(const perception::Perception& seen, const Image<int>& object_id, int id) {

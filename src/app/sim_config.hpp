@@ -21,6 +21,22 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config);
 /// image (ground truth used only to say which cluster is the object under test); nullptr if none.
 const View* object_view(const perception::Perception& seen, const Image<int>& object_id, int id);
 
+/// "NAME_LOCATION_tTRIAL": the stem of a trial's files.
+std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t);
+
+/// `outputs:` files that let `bench complete` repeat a trial's completion on the same View.
+struct FrameOutputs {
+  /// Write each trial's input: frames/STEM_depth.tiff and STEM_camera.txt for a depth frame
+  /// (`bench complete --scene ... --camera-pose ...`), views/STEM.ply (double precision, with
+  /// normals), STEM_table.txt and STEM_viewpoint.txt for a cloud (`bench complete --cloud ...`).
+  bool write = false;
+};
+FrameOutputs read_frame_outputs(const io::ConfigSection& config);
+/// frames/STEM_depth.tiff (float metres, exact) and frames/STEM_camera.txt (world_T_camera, 4 x 4).
+void write_frame(ExperimentContext& ctx, const std::string& stem, const Image<float>& depth, const sim::KinectCamera& camera);
+/// views/STEM.ply (double precision), views/STEM_table.txt (a b c d), views/STEM_viewpoint.txt.
+void write_view(ExperimentContext& ctx, const std::string& stem, const View& view);
+
 /// One clutter object of `clutter:` (dataset reference and where it stands).
 struct ClutterSpec {
   std::string object;  ///< dataset reference, e.g. household/soup_can

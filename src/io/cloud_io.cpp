@@ -99,8 +99,11 @@ void add_point(Cloud& cloud, const std::vector<double>& v, const Columns& c, con
   cloud.points.push_back(p);
   if (c.has_normals()) {
     Vec3 n(v[c.nx], v[c.ny], v[c.nz]);
-    if (n.allFinite() && n.norm() > 1e-12) n.normalize();
-    else n = Vec3::Zero();  // unknown normal: dropped below
+    // A unit normal is kept bit for bit (a double-precision file round-trips exactly); others
+    // are normalized.
+    const double norm = n.norm();
+    if (!n.allFinite() || !(norm > 1e-12)) n = Vec3::Zero();  // unknown normal: dropped below
+    else if (std::abs(norm - 1.0) > 1e-12) n /= norm;
     cloud.normals.push_back(n);
   }
 }
@@ -377,23 +380,32 @@ Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings) {
   return cloud;
 }
 
-void write_cloud_ply(const Cloud& cloud, const fs::path& path) {
+void write_cloud_ply(const Cloud& cloud, const fs::path& path, PlyPrecision precision) {
   const bool normals = cloud.has_normals();
+  const bool dbl = precision == PlyPrecision::kDouble;
+  const char* type = dbl ? "double" : "float";
   std::string out = fmt::format("ply\nformat binary_little_endian 1.0\ncomment symgrasp cloud, metres\n"
-                                "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n",
-                                cloud.size());
-  if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
+                                "element vertex {}\nproperty {} x\nproperty {} y\nproperty {} z\n",
+                                cloud.size(), type, type, type);
+  if (normals) out += fmt::format("property {} nx\nproperty {} ny\nproperty {} nz\n", type, type, type);
   out += "end_header\n";
   const std::size_t header = out.size();
-  const std::size_t stride = (normals ? 6 : 3) * sizeof(float);
+  const std::size_t fields = normals ? 6 : 3;
+  const std::size_t stride = fields * (dbl ? sizeof(double) : sizeof(float));
   out.resize(header + cloud.size() * stride);
   char* p = out.data() + header;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    float v[6];
-    for (int k = 0; k < 3; ++k) v[k] = float(cloud.points[i][k]);
+    double v[6];
+    for (int k = 0; k < 3; ++k) v[k] = cloud.points[i][k];
     if (normals)
-      for (int k = 0; k < 3; ++k) v[3 + k] = float(cloud.normals[i][k]);
-    std::memcpy(p, v, stride);  // x86-64 is little endian
+      for (int k = 0; k < 3; ++k) v[3 + k] = cloud.normals[i][k];
+    if (dbl) {
+      std::memcpy(p, v, stride);  // x86-64 is little endian
+    } else {
+      float f[6];
+      for (std::size_t k = 0; k < fields; ++k) f[k] = float(v[k]);
+      std::memcpy(p, f, stride);
+    }
     p += stride;
   }
   write_file_atomic(path.string(), out);

@@ -188,6 +188,20 @@ std::string ConfigSection::path() const { return impl_->path; }
 
 bool ConfigSection::has(const std::string& key) const { return lookup_key(impl_->node, key).IsDefined(); }
 
+void ConfigSection::skip(const std::string& key) const {
+  const YAML::Node node = lookup_key(impl_->node, key);
+  if (!node.IsDefined()) return;
+  auto& consumed = impl_->state->consumed;
+  std::function<void(const YAML::Node&, const std::string&)> mark = [&](const YAML::Node& n, const std::string& p) {
+    consumed.insert(p);
+    if (n.IsMap())
+      for (const auto& kv : n) mark(kv.second, join_path(p, kv.first.Scalar()));
+    else if (n.IsSequence())
+      for (std::size_t i = 0; i < n.size(); ++i) mark(n[i], fmt::format("{}[{}]", p, i));
+  };
+  mark(node, join_path(impl_->path, key));
+}
+
 std::vector<std::string> ConfigSection::keys() const {
   std::vector<std::string> k;
   if (impl_->node.IsMap())

@@ -122,8 +122,11 @@ inline constexpr double kMaxCloudExtent = 10.0;
 /// A cloud whose spread across its main direction (second principal axis) is at most this
 /// fraction of the spread along it is a line (refused); across its plane (third axis), a plane (warned).
 inline constexpr double kDegenerateSpread = 1e-4;
-/// Binary little-endian PLY: float x y z, and nx ny nz when the cloud has normals.
-void write_cloud_ply(const Cloud& cloud, const fs::path& path);
+/// Scalar type of the coordinates write_cloud_ply writes.
+enum class PlyPrecision { kFloat, kDouble };
+/// Binary little-endian PLY: x y z, and nx ny nz when the cloud has normals, as float (default)
+/// or double (read back bit for bit by read_cloud).
+void write_cloud_ply(const Cloud& cloud, const fs::path& path, PlyPrecision precision = PlyPrecision::kFloat);
 /// Binary little-endian PLY mesh: float x y z vertices, uchar-counted int triangle lists.
 void write_mesh_ply(const Mesh& mesh, const fs::path& path);
 /// A density grid as a greyscale PNG, dark = dense (as the paper's Fig. 4), each cell
@@ -131,6 +134,15 @@ void write_mesh_ply(const Mesh& mesh, const fs::path& path);
 void write_density_png(const Image<float>& density, const fs::path& path, int cell_px = 12);
 /// 16-bit single-channel PNG of depth in millimetres (0 = no return; saturates at 65.535 m).
 void write_depth_png(const Image<float>& depth_m, const fs::path& path);
+/// 32-bit float single-channel TIFF of depth in metres (0 = no return): read back bit for bit.
+void write_depth_tiff(const Image<float>& depth_m, const fs::path& path);
+/// Largest side of a depth image read_depth_image accepts, pixels.
+inline constexpr int kMaxDepthImageSide = 4096;
+/// \brief A depth image from a file: a 16-bit single-channel PNG in millimetres (the Kinect /
+/// OpenNI / TUM convention) or a 32-bit float single-channel TIFF in metres; 0, NaN and negative
+/// values are "no return". At most kMaxDepthImageSide pixels a side (a PNG's declared size is
+/// checked before decoding). InputError naming the file otherwise.
+Image<float> read_depth_image(const fs::path& path);
 /// Colour-mapped depth PNG (turbo, near = red ... far = blue over [near, far] metres; no return
 /// black). near >= far picks the valid depths' range.
 void write_depth_colormap_png(const Image<float>& depth_m, const fs::path& path, double near = 0, double far = 0);
@@ -163,6 +175,9 @@ class ConfigSection {
   std::string path() const;         ///< dotted key path of this section ("" at the root)
   bool has(const std::string& key) const;
   std::vector<std::string> keys() const;  ///< keys present, in file order
+  /// Marks `key` and everything below it as read without reading it (a verb that takes only
+  /// some sections of a file made for another, e.g. `bench complete --config` on an experiment's).
+  void skip(const std::string& key) const;
 
   double number(const std::string& key, double fallback, const std::string& doc,
                 double min = -std::numeric_limits<double>::infinity(),

@@ -60,6 +60,12 @@ Perception perceive(const Image<float>& depth, const Intrinsics& K, const Pose& 
   Perception result;
   result.valid_pixels = all.size();
   result.table = fit_table_plane(all.points, options);
+  // The table's normal faces the camera: "up" in a world frame whose camera looks down on the
+  // table, and also in the camera frame of a real capture (where +z is the optical axis).
+  if (result.table.plane.signed_distance(world_T_camera.translation()) < 0.0) {
+    result.table.plane.normal = -result.table.plane.normal;
+    result.table.plane.offset = -result.table.plane.offset;
+  }
   const Plane& table = result.table.plane;
 
   // Object points: from object_min_height above the plane (a few mm, not 1 cm: DESIGN §6).

@@ -148,7 +148,8 @@ struct Perception {
 /// points whose signed distance above the plane (along its up normal) lies in
 /// [object_min_height, object_max_height], clusters them (`euclidean_clusters`) and builds one
 /// complete `View` per cluster: `depth` is the input image, `mask` is 255 on the cluster's pixels,
-/// `intrinsics` and `world_T_camera` are the inputs, `table` the fitted plane, and `cloud` the
+/// `intrinsics` and `world_T_camera` are the inputs, `table` the fitted plane with its normal turned
+/// toward the camera (up in the world frame; the same in a real capture's camera frame), and `cloud` the
 /// cluster's points (voxel-downsampled when voxel_size > 0) with normals (`estimate_normals`,
 /// k = normal_neighbours) toward the camera position world_T_camera.translation().
 /// \param depth depth image, metres along the optical axis, 0 = no return; size K.width × K.height.

@@ -50,6 +50,8 @@ const std::vector<MetricInfo>& metric_registry() {
       {"manipulability_initial", "", Better::kNeither, false, 1e-6, "manipulability at the search's random start"},
       // Run health.
       {"failed_trials", "", Better::kLower, false, 0.0, "trials that ended with status failed"},
+      {"suspect_trials", "", Better::kLower, false, 0.0,
+       "trials whose completion a verdict rule flagged (status suspect: at a bound, below the table, oversized)"},
       {"ok_fraction", "", Better::kHigher, false, 0.0, "fraction of trials with status ok"},
       // Timings: reported, never failed.
       {"load_ms", "ms", Better::kLower, true, 0.0, "mesh import and normalization time"},

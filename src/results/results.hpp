@@ -99,7 +99,8 @@ const MetricInfo* find_metric(const std::string& name);
 /// One trial's row: ordered named values plus status and reason (failures are data).
 struct TrialRecord {
   Json::Object values;             ///< column -> value (number, string, bool or null)
-  std::string status = "ok";       ///< "ok" | "failed" | "skipped"
+  /// "ok" | "suspect" (a completion a verdict rule flags, docs/CONVENTIONS.md §9) | "failed" | "skipped"
+  std::string status = "ok";
   std::string reason;              ///< why it failed or was skipped; "" when ok
   void set(const std::string& column, Json value);
   const Json* get(const std::string& column) const;
@@ -130,9 +131,12 @@ struct SummaryEntry {
   std::string key() const { return group + "/" + metric + "/" + stat; }
 };
 
-/// mean / median / max / min of the finite values of `column` over ok records in `records`.
+/// Which records a summary reads: those with status ok (the default), or every record with a
+/// result (ok and suspect: the mean over all completed rows).
+enum class SummaryRows { kOk, kCompleted };
+/// mean / median / max / min of the finite values of `column` over the `rows` of `records`.
 SummaryEntry summarize(const std::vector<TrialRecord>& records, const std::string& group,
-                       const std::string& column, const std::string& stat);
+                       const std::string& column, const std::string& stat, SummaryRows rows = SummaryRows::kOk);
 
 // ---------------------------------------------------------------------------------------------
 // results.json (results_file.cpp).

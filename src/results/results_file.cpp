@@ -18,13 +18,15 @@ Json make_results_json(const RunInfo& run, const std::vector<TrialRecord>& recor
                                  {"seed", static_cast<double>(run.seed)}, {"threads", run.threads},
                                  {"wall_ms", run.wall_ms}});
   doc["config"] = run.config_text.empty() ? Json() : Json::parse(run.config_text, run.config_path);  // YAML is read as JSON
-  std::size_t ok = 0, failed = 0, skipped = 0;
+  std::size_t ok = 0, suspect = 0, failed = 0, skipped = 0;
   for (const auto& r : records) {
     if (r.status == "ok") ++ok;
+    else if (r.status == "suspect") ++suspect;
     else if (r.status == "failed") ++failed;
     else ++skipped;
   }
-  doc["counts"] = Json(Json::Object{{"trials", records.size()}, {"ok", ok}, {"failed", failed}, {"skipped", skipped}});
+  doc["counts"] = Json(Json::Object{{"trials", records.size()}, {"ok", ok}, {"suspect", suspect}, {"failed", failed},
+                                    {"skipped", skipped}});
   Json sums = Json::array();
   for (const auto& s : summaries)
     sums.push_back(Json(Json::Object{{"key", s.key()}, {"group", s.group}, {"metric", s.metric}, {"stat", s.stat},

@@ -7,10 +7,11 @@
 namespace symgrasp::results {
 
 SummaryEntry summarize(const std::vector<TrialRecord>& records, const std::string& group,
-                       const std::string& column, const std::string& stat) {
+                       const std::string& column, const std::string& stat, SummaryRows rows) {
   std::vector<double> v;
   for (const auto& r : records) {
-    if (r.status != "ok") continue;
+    const bool counted = r.status == "ok" || (rows == SummaryRows::kCompleted && r.status == "suspect");
+    if (!counted) continue;
     const Json* x = r.get(column);
     if (!x) continue;
     if (x->is_bool()) v.push_back(x->as_bool() ? 1.0 : 0.0);

@@ -222,10 +222,10 @@ TEST(Cli, CompleteACloudFromAFileWithAndWithoutSymmetry) {
   ASSERT_EQ(bench("run --config " + c.string() + " --out " + (d / "sim").string()).code, 0);
   const fs::path cloud = d / "sim" / "clouds" / "raisins_box_C3_t0.ply";
   ASSERT_TRUE(fs::exists(cloud));
-  for (const char* symmetry : {"on", "off"}) {
-    const fs::path out = d / (std::string("out_") + symmetry);
-    const BenchRun r = bench("complete --cloud " + cloud.string() + " --method superquadric --symmetry " + symmetry +
-                             " --viewpoint=-0.15,0,0.75 --up 0,0,1 --out " + out.string());
+  for (const char* method : {"superquadric+symmetry", "superquadric"}) {
+    const fs::path out = d / (std::string("out_") + method);
+    const BenchRun r = bench("complete --cloud " + cloud.string() + " --method " + method +
+                             " --viewpoint=-0.15,0,0.75 --table 0,0,1,0 --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     for (const char* f : {"parameters.json", "completed.ply", "mesh.ply"}) EXPECT_TRUE(fs::exists(out / f)) << f;
     const Json p = Json::parse_file(out / "parameters.json");
@@ -233,8 +233,18 @@ TEST(Cli, CompleteACloudFromAFileWithAndWithoutSymmetry) {
     ASSERT_EQ(axes.size(), 3u);
     // The box is 65 x 30 x 90 mm: every fitted half-axis is positive and within the size bound.
     for (const Json& a : axes) EXPECT_GT(a.as_number(), 0.0);
-    EXPECT_EQ(p.find("symmetry") != nullptr, std::string(symmetry) == "on");
+    EXPECT_EQ(p.find("symmetry") != nullptr, std::string(method) == "superquadric+symmetry");
+    EXPECT_TRUE(p.find("table_constraint")->as_bool());
+    EXPECT_EQ(p.find("method")->as_string(), method);
   }
+  // The legacy switch: --method superquadric --symmetry on is the mirrored method.
+  const BenchRun legacy = bench("complete --cloud " + cloud.string() + " --method superquadric --symmetry on "
+                                "--viewpoint=-0.15,0,0.75 --out " + (d / "legacy").string());
+  ASSERT_EQ(legacy.code, 0) << legacy.output;
+  const Json lp = Json::parse_file(d / "legacy" / "parameters.json");
+  EXPECT_EQ(lp.find("method")->as_string(), "superquadric+symmetry");
+  EXPECT_FALSE(lp.find("table_constraint")->as_bool());  // no table given: said so
+  EXPECT_NE(lp.find("table_note"), nullptr);
   // The same box through the extrusion method: a box is a linear extrusion.
   const BenchRun e = bench("complete --cloud " + cloud.string() + " --method extrusion --viewpoint=-0.15,0,0.75 --out " +
                            (d / "out_extrusion").string());
@@ -242,10 +252,92 @@ TEST(Cli, CompleteACloudFromAFileWithAndWithoutSymmetry) {
   EXPECT_EQ(Json::parse_file(d / "out_extrusion" / "parameters.json").find("kind")->as_string(), "linear");
   EXPECT_TRUE(fs::exists(d / "out_extrusion" / "mesh.ply"));
   EXPECT_EQ(bench("complete --cloud " + cloud.string() + " --method nonsense --out " + (d / "x").string()).code, 2);
+  // Three points are a cloud, too few to complete: exit 4 with the reason, in parameters.json too.
   const fs::path few = write(d / "few.txt", "0 0 0\n1 0 0\n0 1 0\n");
-  const BenchRun r = bench("complete --cloud " + few.string() + " --out " + (d / "y").string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("few.txt"), std::string::npos) << r.output;
+  const BenchRun r = bench("complete --cloud " + few.string() + " --viewpoint 0,0,5 --out " + (d / "y").string());
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("too few"), std::string::npos) << r.output;
+  EXPECT_EQ(Json::parse_file(d / "y" / "parameters.json").find("status")->as_string(), "failed");
+}
+
+TEST(Cli, CompleteTakesTheTableAndRefusesOneFacingAway) {
+  const fs::path d = scratch("complete_table");
+  const fs::path c = write(d / "c.yaml", "experiment: simulate\nobjects: [soup_can]\nlocations: [C3]\n"
+                                         "outputs: {figures: false}\n");
+  ASSERT_EQ(bench("run --config " + c.string() + " --out " + (d / "sim").string()).code, 0);
+  const fs::path cloud = d / "sim" / "clouds" / "soup_can_C3_t0.ply";
+  const std::string common = "complete --cloud " + cloud.string() + " --viewpoint=-0.15,0,0.75 --method extrusion ";
+  BenchRun r = bench(common + "--table 0,0,-1,0 --out " + (d / "away").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--table"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("away from the viewpoint"), std::string::npos) << r.output;
+  const fs::path plane = write(d / "plane.txt", "0 0 1 0\n");
+  r = bench(common + "--table-file " + plane.string() + " --out " + (d / "file").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = bench(common + "--table 0,0,1,0 --out " + (d / "option").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Json a = Json::parse_file(d / "file" / "parameters.json"), b = Json::parse_file(d / "option" / "parameters.json");
+  EXPECT_EQ(a.find("digest")->as_string(), b.find("digest")->as_string());
+  EXPECT_TRUE(a.find("table_constraint")->as_bool());
+  const fs::path bad = write(d / "bad.txt", "0 0 one 0\n");
+  r = bench(common + "--table-file " + bad.string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.txt"), std::string::npos) << r.output;
+  // --config takes an experiment's file as it is (its other sections are not for this verb).
+  r = bench(common + "--table 0,0,1,0 --config benchmarks/ci-accuracy.yaml --out " + (d / "config").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  const fs::path typo = write(d / "typo.yaml", "extrusion:\n  gird_cells: 30\n");
+  r = bench(common + "--config " + typo.string() + " --out " + (d / "typo").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("gird_cells"), std::string::npos) << r.output;
+}
+
+// The same View through `bench complete`, `table1` and `accuracy` gives the identical completion:
+// the experiments write their inputs (outputs.inputs), bench complete repeats them.
+TEST(Cli, CompleteRepeatsTheExperimentsCompletionsExactly) {
+  const fs::path d = scratch("complete_same");
+  const fs::path t1 = write(d / "t1.yaml", "experiment: table1\nobjects: [creamer_bottle]\nlocations: [P1]\n"
+                                           "outputs: {inputs: true}\n");
+  ASSERT_EQ(bench("run --config " + t1.string() + " --report off --out " + (d / "t1").string()).code, 0);
+  const Json t1doc = Json::parse_file(d / "t1" / "results.json");
+  int compared = 0;
+  for (const Json& rec : t1doc.find("records")->as_array()) {
+    const std::string input = rec.find("input")->as_string();
+    const std::string method = input == "symmetry" ? "superquadric+symmetry" : "superquadric";
+    const fs::path out = d / ("t1_" + input);
+    const BenchRun r = bench("complete --scene " + (d / "t1" / "frames" / "creamer_bottle_P1_t0_depth.tiff").string() +
+                             " --camera-pose " + (d / "t1" / "frames" / "creamer_bottle_P1_t0_camera.txt").string() +
+                             " --method " + method + " --config " + t1.string() + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Json scene = Json::parse_file(out / "scene.json");
+    bool found = false;
+    for (const Json& o : scene.find("objects")->as_array()) {
+      const Json p = Json::parse_file(out / o.find("folder")->as_string() / "parameters.json");
+      if (p.find("observed_points")->as_number() == rec.find("observed_points")->as_number()) {
+        EXPECT_EQ(p.find("digest")->as_string(), rec.find("digest")->as_string()) << input;
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found) << input;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2);
+  const fs::path acc = write(d / "acc.yaml", "experiment: accuracy\nobjects: [soup_can]\nlocations: [C3]\n"
+                                             "accuracy: {views: [cut], methods: [extrusion]}\ncut: {output_points: 3000}\n"
+                                             "outputs: {inputs: true}\n");
+  ASSERT_EQ(bench("run --config " + acc.string() + " --report off --out " + (d / "acc").string()).code, 0);
+  const Json accdoc = Json::parse_file(d / "acc" / "results.json");
+  const Json& rec = accdoc.find("records")->as_array().at(0);
+  ASSERT_EQ(rec.find("status")->as_string(), "ok") << rec.find("reason")->as_string();
+  const fs::path views = d / "acc" / "views";
+  const std::string viewpoint = read(views / "soup_can_C3_t0_cut_viewpoint.txt");
+  const BenchRun r = bench("complete --cloud " + (views / "soup_can_C3_t0_cut.ply").string() + " --viewpoint=" +
+                           viewpoint.substr(0, viewpoint.find('\n')) + " --table-file " +
+                           (views / "soup_can_C3_t0_cut_table.txt").string() + " --method extrusion --config " +
+                           acc.string() + " --out " + (d / "acc_complete").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(Json::parse_file(d / "acc_complete" / "parameters.json").find("digest")->as_string(),
+            rec.find("digest")->as_string());
 }
 
 TEST(Cli, TableOneGivesFiftyRowsAndMirroringCompletesBetter) {

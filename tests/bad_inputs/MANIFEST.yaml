@@ -12,6 +12,8 @@
 #   expect      exit2      bad input: exit code 2, the message names the input and says what is wrong
 #               failed_row the run goes on (exit 0); a trial row has status failed and this reason
 #               warning    it loads (exit 0, a usable result) and a warning says what is unusual
+#               no_completion  clouds: a valid cloud the method cannot complete: exit 4, the reason
+#                          in parameters.json (status failed)
 #   message     text the error, reason or warning must contain
 #   key         configs: the dotted key the message must name
 #   names       what the message names when that is not the input's path (a file the config refers to)
@@ -150,8 +152,9 @@ cases:
   # ------------------------------------------------------------------------------------------
   # Clouds, completed as `bench complete --cloud FILE --method superquadric --out DIR`.
   - {name: cloud_empty, kind: cloud, file: clouds/empty.xyz, expect: exit2, message: "the cloud has no points"}
-  - {name: cloud_fewer_than_20_points, kind: cloud, file: clouds/few_points.xyz, expect: exit2,
-     message: "12 points are too few", layer: app}
+  - {name: cloud_fewer_than_20_points, kind: cloud, file: clouds/few_points.xyz, expect: no_completion,
+     message: "12 points are too few",
+     note: "a cloud the method cannot complete: exit 4 (issue 13; exit 2 before)"}
   - {name: cloud_collinear, kind: cloud, file: clouds/collinear.xyz, expect: exit2, message: "lie on one line",
      note: "before issue 8: exit 0 with a 0.47 m needle-shaped superquadric"}
   - {name: cloud_coincident, kind: cloud, file: clouds/coincident.xyz, expect: exit2, message: "all 40 points coincide",

@@ -52,7 +52,7 @@ std::vector<Case> load_manifest() {
     k.kind = c.required_string("kind", "what the input is", {"mesh", "config", "cloud"});
     k.file = c.required_string("file", "input file (relative), or the name a generator writes");
     k.generate = c.string("generate", "", "generator of a binary or large input");
-    k.expect = c.required_string("expect", "outcome", {"exit2", "failed_row", "warning"});
+    k.expect = c.required_string("expect", "outcome", {"exit2", "failed_row", "warning", "no_completion"});
     k.message = c.required_string("message", "text the error, reason or warning contains");
     k.key = c.string("key", "", "dotted config key the message names");
     k.names = c.string("names", "", "what the message names instead of the input's path");
@@ -300,6 +300,14 @@ TEST_P(Corpus, Bench) {
     }
     return;
   }
+  if (c.expect == "no_completion") {
+    // A cloud the method cannot complete: exit 4, the reason in parameters.json too.
+    EXPECT_EQ(r.code, 4) << r.output;
+    const Json params = Json::parse_file(out / "parameters.json");
+    EXPECT_EQ(params.find("status")->as_string(), "failed");
+    EXPECT_TRUE(contains(params.find("reason")->as_string(), c.message)) << params.dump();
+    return;
+  }
   ASSERT_EQ(r.code, 0) << r.output;
   if (c.kind == "cloud") {
     // It completes, with finite, positive half-axes, and the warning names the file.
@@ -442,7 +450,7 @@ TEST(Manifest, CoversTheIssueAndEveryCommittedFile) {
         "cloud_coplanar", "cloud_nan", "cloud_inf", "cloud_duplicates"})
     EXPECT_EQ(names.count(required), 1u) << required;
   EXPECT_EQ(outcomes["mesh"], (std::set<std::string>{"exit2", "failed_row", "warning"}));
-  EXPECT_EQ(outcomes["cloud"], (std::set<std::string>{"exit2", "warning"}));
+  EXPECT_EQ(outcomes["cloud"], (std::set<std::string>{"exit2", "warning", "no_completion"}));
   EXPECT_TRUE(outcomes["config"].count("exit2") && outcomes["config"].count("failed_row"));
   // No committed input is left out of the manifest.
   for (const char* folder : {"meshes", "configs", "clouds"})

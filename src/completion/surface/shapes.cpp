@@ -71,7 +71,60 @@ Pose axis_frame(const Line& axis) {
   return T;
 }
 
+// Where closed segments ab and cd meet: their crossing, or a touching point.
+Vec2 meeting_point(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b);
+  if (d1 != d2 && ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0))) {
+    const double t = d1 / (d1 - d2);
+    return a + t * (b - a);
+  }
+  if (d1 == 0 && on_segment(c, d, a)) return a;
+  if (d2 == 0 && on_segment(c, d, b)) return b;
+  if (orient(a, b, c) == 0 && on_segment(a, b, c)) return c;
+  return d;
+}
+
+// Drops repeated consecutive points and spikes; true when anything was dropped.
+bool drop_repeats_and_spikes(std::vector<Vec2>& poly) {
+  for (std::size_t i = 0; poly.size() >= 3 && i < poly.size(); ++i) {
+    const std::size_t n = poly.size();
+    const Vec2 &a = poly[(i + n - 1) % n], &b = poly[i], &c = poly[(i + 1) % n];
+    if (a == b || (orient(a, b, c) == 0 && (a - b).dot(c - b) > 0)) {
+      poly.erase(poly.begin() + std::ptrdiff_t(i));
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
+
+std::vector<Vec2> simple_polygon(const std::vector<Vec2>& polygon) {
+  std::vector<Vec2> poly = polygon;
+  const double sign = polygon_area(polygon) >= 0 ? 1.0 : -1.0;
+  while (poly.size() >= 3) {
+    if (drop_repeats_and_spikes(poly)) continue;
+    const std::size_t n = poly.size();
+    bool cut = false;
+    for (std::size_t i = 0; i < n && !cut; ++i)
+      for (std::size_t j = i + 2; j < n && !cut; ++j) {
+        if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+        const Vec2 &a = poly[i], &b = poly[(i + 1) % n], &c = poly[j], &d = poly[(j + 1) % n];
+        if (!segments_meet(a, b, c, d)) continue;
+        const Vec2 x = meeting_point(a, b, c, d);
+        // The two loops the meeting splits the polygon into; the larger one in the polygon's sense stays.
+        std::vector<Vec2> inner{x}, outer;
+        for (std::size_t k = i + 1; k <= j; ++k) inner.push_back(poly[k]);
+        for (std::size_t k = j + 1; k < n; ++k) outer.push_back(poly[k]);
+        for (std::size_t k = 0; k <= i; ++k) outer.push_back(poly[k]);
+        outer.push_back(x);
+        poly = sign * polygon_area(inner) > sign * polygon_area(outer) ? inner : outer;
+        cut = true;
+      }
+    if (!cut) break;
+  }
+  return poly;
+}
 
 Mesh lathe_mesh(const Line& axis, const std::vector<Vec2>& profile_rh, int segments) {
   if (profile_rh.size() < 3)

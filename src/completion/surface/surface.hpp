@@ -74,6 +74,14 @@ struct PoissonOptions {
 /// Time (one core, Release): ≈ 0.25 s for 3k points, ≈ 1.1 s for 10k (a 33 × 120 mm can).
 Mesh poisson_mesh(const Cloud& oriented_cloud, const PoissonOptions& options, std::uint64_t seed);
 
+/// \brief The polygon without the defects lathe_mesh and extrusion_mesh refuse: repeated
+/// consecutive points, spikes (an edge folding back onto its neighbour) and loops between two
+/// non-adjacent edges that meet (the polygon is cut at the meeting point and the larger of the two
+/// loops, in the polygon's own sense of rotation, is kept). A simple polygon comes back unchanged.
+/// Noise in a profile's height bins makes such small loops; each cut removes at least one vertex,
+/// so the result is simple (or has fewer than 3 points). O(n³) at worst: profiles are small.
+std::vector<Vec2> simple_polygon(const std::vector<Vec2>& polygon);
+
 /// \brief Solid of revolution of a closed (r, h) profile polygon about `axis`: the mesh of a
 /// rotational completion.
 ///

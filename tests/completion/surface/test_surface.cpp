@@ -316,5 +316,28 @@ TEST(ExtrusionMesh, BadInputsThrow) {
   EXPECT_THROW(extrusion_mesh(I, bow, 0, 0.1), std::invalid_argument);
 }
 
+// A profile with a small twisted loop (two edges of the outer wall cross, as noise in the height
+// bins makes them): lathe_mesh refuses it; simple_polygon cuts the loop at the crossing and keeps
+// the large part, which meshes to the solid it describes.
+TEST(SimplePolygon, CutsTheLoopAtTheCrossingAndKeepsTheLargePart) {
+  // A 30 x 100 mm (r, h) rectangle, counter-clockwise, whose outer wall zigzags across itself
+  // between h = 50 and 54 mm (the edges from (30, 50) and from (32, 50) mm cross at (31, 52) mm).
+  const std::vector<Vec2> twisted{{0.0, 0.0},    {0.03, 0.0},   {0.03, 0.05}, {0.032, 0.054},
+                                  {0.032, 0.05}, {0.03, 0.054}, {0.03, 0.1},  {0.0, 0.1}};
+  EXPECT_THROW(lathe_mesh(Line{}, twisted, 32), std::invalid_argument);
+  const std::vector<Vec2> fixed = simple_polygon(twisted);
+  ASSERT_GE(fixed.size(), 3u);
+  EXPECT_LT(fixed.size(), twisted.size() + 1);
+  const Mesh m = lathe_mesh(Line{}, fixed, 32);  // simple now
+  // The kept polygon is the rectangle up to the small loop (< 4 x 4 mm cut away or added).
+  EXPECT_NEAR(polygon_area(fixed), 0.03 * 0.1, 0.004 * 0.004);
+  EXPECT_GT(signed_volume(m), 0.0);
+  // A simple polygon comes back as it was; a spike (an edge folding back) and a repeated point go.
+  const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_EQ(simple_polygon(square), square);
+  EXPECT_EQ(simple_polygon({{0, 0}, {1, 0}, {1, 1}, {1, 1}, {1, 2}, {1, 1.5}, {0, 1.5}}),
+            (std::vector<Vec2>{{0, 0}, {1, 0}, {1, 1}, {1, 1.5}, {0, 1.5}}));  // (1, 1) is collinear, not a spike
+}
+
 }  // namespace
 }  // namespace symgrasp::completion

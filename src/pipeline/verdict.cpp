@@ -1,0 +1,147 @@
+// The verdict rules of a completion (from the cloud, the table and the completion, never the
+// truth) and a completion's parameters.json.
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/pipeline.hpp"
+
+namespace symgrasp::pipeline {
+
+double principal_extent(const std::vector<Vec3>& points) {
+  if (points.size() < 2) return 0.0;
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : points) mean += p;
+  mean /= double(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Matrix3d axes = eig.eigenvectors();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& p : points) {
+    const Vec3 q = axes.transpose() * (p - mean);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  return (hi - lo).maxCoeff();
+}
+
+void judge(Completion& c, const Cloud& observed, const completion::SuperquadricOptions& bounds,
+           const VerdictOptions& options) {
+  const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
+  c.observed_extent = principal_extent(observed.points);
+  c.completed_extent = principal_extent(shape);
+  c.below_table = 0.0;
+  if (c.table_known && !shape.empty()) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : shape) lowest = std::min(lowest, c.table.signed_distance(p));
+    c.below_table = std::max(0.0, -lowest);
+  }
+  if (c.status == Status::kFailed) return;
+  std::vector<std::string> reasons;
+  if (c.superquadric) {
+    const Vec3& size = c.superquadric->shape.size;
+    for (int k = 0; k < 3; ++k) {
+      if (size[k] >= bounds.size_max * (1.0 - options.bound_tolerance))
+        reasons.push_back(fmt::format("superquadric half-axis {} is at its upper bound ({:.1f} mm)", "abc"[k], size[k] * 1e3));
+      else if (size[k] <= bounds.size_min * (1.0 + options.bound_tolerance))
+        reasons.push_back(fmt::format("superquadric half-axis {} is at its lower bound ({:.1f} mm)", "abc"[k], size[k] * 1e3));
+    }
+  }
+  if (c.below_table > options.below_table)
+    reasons.push_back(fmt::format("the completion extends {:.1f} mm below the table (more than {:.1f} mm)",
+                                  c.below_table * 1e3, options.below_table * 1e3));
+  if (c.completed_extent > options.oversize_factor * c.observed_extent)
+    reasons.push_back(fmt::format("the completion's largest size {:.1f} mm exceeds {:g} x the observed extent {:.1f} mm",
+                                  c.completed_extent * 1e3, options.oversize_factor, c.observed_extent * 1e3));
+  c.status = reasons.empty() ? Status::kOk : Status::kSuspect;
+  c.reason.clear();
+  for (const auto& r : reasons) c.reason += (c.reason.empty() ? "" : "; ") + r;
+}
+
+namespace {
+
+using results::Json;
+
+Json vec_json(const Vec3& v) { return Json(Json::Array{v.x(), v.y(), v.z()}); }
+
+Json polygon_json(const std::vector<Vec2>& polygon) {
+  Json out = Json::array();
+  for (const Vec2& p : polygon) out.push_back(Json(Json::Array{p.x(), p.y()}));
+  return out;
+}
+
+}  // namespace
+
+results::Json completion_json(const Completion& c) {
+  Json j = Json::object();
+  j["method"] = MethodToString(c.method);
+  j["kind"] = KindToString(c.kind);
+  j["status"] = StatusToString(c.status);
+  j["reason"] = c.reason;
+  j["table_constraint"] = c.table_known;
+  j["table_plane"] = Json(Json::Array{c.table.normal.x(), c.table.normal.y(), c.table.normal.z(), c.table.offset});
+  if (!c.table_known)
+    j["table_note"] = "no table was given: no table constraint was applied (the plane above is the guess through the "
+                      "lowest point along up, used only for the up direction)";
+  j["observed_points"] = c.observed_points;
+  j["observed_extent_m"] = c.observed_extent;
+  j["completed_extent_m"] = c.completed_extent;
+  j["below_table_m"] = c.below_table;
+  j["completed_points"] = c.completed.size();
+  j["mesh_faces"] = c.mesh.faces.size();
+  if (c.symmetry) {
+    const auto& s = *c.symmetry;
+    Json o = Json::object();
+    o["found"] = s.found;
+    o["plane_normal"] = vec_json(s.plane.normal);
+    o["plane_offset_m"] = s.plane.offset;
+    o["delta1_px"] = s.delta1_px;
+    o["delta2_m"] = s.delta2;
+    o["mirrored_points"] = s.mirrored.size();
+    j["symmetry"] = o;
+  }
+  if (c.superquadric) {
+    const auto& f = *c.superquadric;
+    Json o = Json::object();
+    o["half_axes_m"] = vec_json(f.shape.size);
+    o["e1"] = f.shape.e1;
+    o["e2"] = f.shape.e2;
+    o["centre_m"] = vec_json(f.shape.world_T_sq.translation());
+    const Eigen::Quaterniond q(f.shape.world_T_sq.linear());
+    o["rotation_wxyz"] = Json(Json::Array{q.w(), q.x(), q.y(), q.z()});
+    o["cost"] = f.cost;
+    o["iterations"] = f.iterations;
+    o["converged"] = f.converged;
+    j["superquadric"] = o;
+  }
+  if (c.extrusion) {
+    const auto& x = *c.extrusion;
+    Json o = Json::object();
+    o["kind"] = x.kind;
+    o["rotational_score"] = x.rotational_score;
+    o["linear_score"] = x.linear_score;
+    if (x.kind == "rotational") {
+      o["axis_point_m"] = vec_json(x.rotational.axis.point);
+      o["axis_direction"] = vec_json(x.rotational.axis.direction);
+      o["axis_start"] = x.rotational.start;
+      o["hollow"] = x.rotational.hollow;
+      o["profile_rh_m"] = polygon_json(x.rotational.profile);
+    } else if (x.kind == "linear") {
+      o["axis_direction"] = vec_json(x.linear.axis);
+      o["profile_origin_m"] = vec_json(x.linear.world_T_profile.translation());
+      o["profile_uv_m"] = polygon_json(x.linear.polygon);
+      o["extent_m"] = Json(Json::Array{x.linear.w_min, x.linear.w_max});
+    }
+    j["extrusion"] = o;
+  }
+  j["times_ms"] = Json(Json::Object{{"symmetry", c.times.symmetry_ms}, {"fit", c.times.fit_ms},
+                                    {"analysis", c.times.analysis_ms}, {"mesh", c.times.mesh_ms},
+                                    {"total", c.times.total_ms}});
+  j["digest"] = c.digest;
+  return j;
+}
+
+}  // namespace symgrasp::pipeline
