@@ -8,3 +8,6 @@ symgrasp_module(app
 add_executable(bench main.cpp)
 target_link_libraries(bench PRIVATE symgrasp::app CLI11::CLI11 fmt::fmt spdlog::spdlog)
 set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+if(TARGET symgrasp-import)
+  add_dependencies(bench symgrasp-import)
+endif()

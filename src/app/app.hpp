@@ -101,8 +101,9 @@ class ExperimentContext {
   /// Rows of trials finished before, by trial key; with `compute_missing` false a trial missing
   /// from it is an error (a merge must not compute).
   void set_prior(std::map<std::string, std::vector<results::TrialRecord>> prior, bool compute_missing);
-  /// Appends each finished trial's rows to `path` (one JSON line per trial), after `header`.
-  void set_journal(const fs::path& path, const std::string& header_line, bool truncate);
+  /// Appends each finished trial's rows to `path` (one JSON line per trial, each stamped with
+  /// `stamp`: the run's config hash, seed and shard), after `header`.
+  void set_journal(const fs::path& path, const std::string& header_line, bool truncate, results::Json stamp);
   /// Only trials whose index in each run_trials call is `index - 1` modulo `count`.
   void set_shard(int index, int count) { shard_index_ = index, shard_count_ = count; }
 
@@ -142,6 +143,7 @@ class ExperimentContext {
   std::map<std::string, std::vector<results::TrialRecord>> prior_;
   bool compute_missing_ = true;
   fs::path journal_;
+  results::Json journal_stamp_;
   std::mutex journal_mutex_;
   int shard_index_ = 1, shard_count_ = 1;
   int calls_ = 0;
@@ -198,6 +200,7 @@ struct CompleteOptions {
   std::vector<double> intrinsics;        ///< --intrinsics FX,FY,CX,CY of a --scene (default Kinect v1)
   std::optional<fs::path> camera_pose;   ///< --camera-pose: 4x4 world_T_camera of a --scene (default identity)
   std::uint64_t seed = 1;                ///< seed of the completion's random stream
+  std::string units = "m";               ///< --units m | cm | mm | auto (io::CloudUnits)
   fs::path out;                          ///< folder for parameters.json, completed.ply, mesh.ply
 };
 

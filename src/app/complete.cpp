@@ -118,16 +118,34 @@ void log_outcome(const pipeline::Completion& c, const std::string& what) {
 
 int complete_cloud(const CompleteOptions& options, const pipeline::CompletionSpec& spec,
                    const perception::PerceptionOptions& perception) {
-  const std::optional<Plane> table = given_table(options);
   if (options.up && !(options.up->allFinite() && options.up->norm() > 1e-12))
     throw InputError("--up must be a non-zero finite vector");
-  const Cloud cloud = io::read_cloud(*options.cloud);
-  const View view = pipeline::observe_cloud(cloud, options.viewpoint, table, options.up.value_or(Vec3::UnitZ()),
+  // The viewpoint and the table are in the cloud's frame and units: converted with the points.
+  io::CloudUnits units;
+  units.automatic = options.units == "auto";
+  units.viewpoint = options.viewpoint;
+  if (!units.automatic) units.metres_per_unit = io::metres_per_unit(io::parse_length_unit(options.units));
+  double scale = 1.0;
+  const Cloud cloud = io::read_cloud(*options.cloud, nullptr, units, &scale);
+  const Vec3 viewpoint = options.viewpoint * scale;
+  std::optional<Plane> table = given_table(options);
+  if (table) table->offset *= scale;
+  {
+    Vec3 centroid = Vec3::Zero();
+    for (const Vec3& p : cloud.points) centroid += p;
+    centroid /= double(cloud.size());
+    const double d = (centroid - viewpoint).norm();
+    if (d < 0.3 || d > 6.0)
+      spdlog::warn("{}: the cloud's centre is {:.3g} m from the viewpoint, outside a depth sensor's range: check "
+                   "--viewpoint and --units", options.cloud->string(), d);
+  }
+  const View view = pipeline::observe_cloud(cloud, viewpoint, table, options.up.value_or(Vec3::UnitZ()),
                                             perception.normal_neighbours);
   const pipeline::Completion c = pipeline::complete(view, table, spec);
   Json params = Json::object();
   params["cloud"] = options.cloud->string();
-  params["viewpoint"] = Json(Json::Array{options.viewpoint.x(), options.viewpoint.y(), options.viewpoint.z()});
+  params["viewpoint"] = Json(Json::Array{viewpoint.x(), viewpoint.y(), viewpoint.z()});
+  params["metres_per_unit"] = scale;
   const Vec3 up = view.up();
   params["up"] = Json(Json::Array{up.x(), up.y(), up.z()});
   write_completion(c, params, options.out);

@@ -44,8 +44,10 @@ void ExperimentContext::set_prior(std::map<std::string, std::vector<results::Tri
   compute_missing_ = compute_missing;
 }
 
-void ExperimentContext::set_journal(const fs::path& path, const std::string& header_line, bool truncate) {
+void ExperimentContext::set_journal(const fs::path& path, const std::string& header_line, bool truncate,
+                                    results::Json stamp) {
   journal_ = path;
+  journal_stamp_ = std::move(stamp);
   if (truncate || !fs::exists(path)) write_file_atomic(path.string(), header_line + "\n");
 }
 
@@ -106,16 +108,11 @@ void ExperimentContext::run_trials_multi(
 void ExperimentContext::append_journal(const std::string& key, const std::vector<results::TrialRecord>& rows) {
   results::Json recs = results::Json::array();
   for (const auto& r : rows) recs.push_back(record_json(r));
-  const std::string line =
-      results::Json(results::Json::Object{{"key", key}, {"records", recs}}).dump(0) + "\n";
+  const std::string line = journal_line(key, journal_stamp_, recs) + "\n";
   // One write per line, appended and flushed before the trial counts as done: a run killed at
   // any moment leaves whole lines, at most the last one cut (and ignored on resume).
   std::lock_guard<std::mutex> lock(journal_mutex_);
-  std::FILE* f = std::fopen(journal_.c_str(), "ab");
-  if (!f) throw std::runtime_error(journal_.string() + ": cannot append to the journal");
-  std::fwrite(line.data(), 1, line.size(), f);
-  std::fflush(f);
-  std::fclose(f);
+  append_file(journal_.string(), line);  // checked to the last byte and flushed
 }
 
 report::Section& ExperimentContext::section(const std::string& heading) {

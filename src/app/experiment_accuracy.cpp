@@ -177,7 +177,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
     for (std::size_t it : {std::size_t(1), std::size_t(10), std::size_t(50)}) {
       const Line& axis_at = trace[std::min(it, trace.size()) - 1];
       const std::string file =
-          fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.name, view, t.location, it);
+          fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.file_stem(), view, t.location, it);
       io::write_density_png(completion::rotational_density(o.view.cloud.points, axis_at, grid), ctx.out_dir() / "figures" / file);
       ctx.add_figure_file("Fig. 4: density grids", file,
                           fmt::format("{}, {} view: the (r, h) density grid at evaluation {}", ctx.objects[t.object].spec.name,
@@ -230,7 +230,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
     else f.points.emplace_back(choice.completed.points, colours::completion);
     f.points.emplace_back(o.view.cloud.points, colours::observed);
     ctx.add_figure("Figures", render_scene(f),
-                   fmt::format("accuracy_{}_{}_{}.png", ctx.objects[t.object].spec.name, view, t.location),
+                   fmt::format("accuracy_{}_{}_{}.png", ctx.objects[t.object].spec.file_stem(), view, t.location),
                    fmt::format("{}, {} view{}: {} completion (orange) over the truth (green), observed points (blue)",
                                ctx.objects[t.object].spec.name, view, view == "kinect" ? " at " + t.location : "",
                                choice.kind));

@@ -139,7 +139,7 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
     f.points.emplace_back(view->cloud.points, colours::observed);
     if (mirrored) f.points.emplace_back(*mirrored, colours::mirrored);
     std::lock_guard<std::mutex> lock(fig2.mutex);
-    fig2.panels[target.spec.name][t.variant] = render_scene(f);
+    fig2.panels[target.spec.file_stem()][t.variant] = render_scene(f);
   }
   return r;
 }

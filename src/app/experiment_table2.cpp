@@ -121,7 +121,7 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
   base.set("hollow", completed.hollow);
   // The completion as planned on, for figures and for a look at what the planner saw.
   io::write_mesh_ply(completed.mesh, ctx.out_dir() / "completions" /
-                                         fmt::format("{}_{}_{}_t{}.ply", target.spec.name, t.location, method, t.trial));
+                                         fmt::format("{}_{}_{}_t{}.ply", target.spec.file_stem(), t.location, method, t.trial));
 
   // Planning sees the perceived table and the perceived clutter; execution the truth.
   grasp::Obstacles planned_obstacles;
@@ -222,7 +222,7 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
     if (first_grasp)
       for (const auto& b : grasp::gripper_boxes(s.planner.gripper, first_grasp->world_T_tcp(), first_grasp->opening))
         f.boxes.push_back({{b.world_T_box, b.half_extents}, colours::gripper});
-    ctx.add_figure("Scenes", render_scene(f), fmt::format("table2_{}_{}_{}.png", target.spec.name, t.location, method),
+    ctx.add_figure("Scenes", render_scene(f), fmt::format("table2_{}_{}_{}.png", target.spec.file_stem(), t.location, method),
                    fmt::format("{} at {}, {}: completion (orange) over the truth (green), observed points (blue), "
                                "{} grasps (green lines, at most 150 drawn), the first execution's grasp (dark): {}",
                                target.spec.name, t.location, method, plan.grasps.size(), first_outcome));

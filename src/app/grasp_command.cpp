@@ -3,6 +3,7 @@
 // and planned on as if it were a completion: with a rotational or linear family about a given
 // axis, or without one. With the arm, each grasp is IK-filtered and the eq. 4 search runs from a
 // random feasible start.
+#include <cmath>
 #include <spdlog/spdlog.h>
 
 #include <fmt/format.h>
@@ -49,6 +50,9 @@ int grasp_command(const GraspOptions& options) {
     world_T_object.linear() = Eigen::AngleAxisd(location.yaw, Vec3::UnitZ()).toRotationMatrix();
     world_T_object.translation() = Vec3(location.xy.x(), location.xy.y(), 0.0);
     const Mesh mesh = transformed(loaded.mesh, world_T_object);
+    // The planner needs a solid (its centre of mass): an open sheet or a single triangle is not one.
+    if (!(std::abs(signed_volume(mesh)) > 1e-12))
+      throw InputError(options.mesh.string() + ": the mesh encloses no volume (a closed surface is needed to plan grasps)");
 
     grasp::GraspFamily family;
     family.kind = options.family == "rotational" ? grasp::GraspFamily::Kind::rotational

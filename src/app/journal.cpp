@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -22,9 +23,12 @@ Json record_json(const results::TrialRecord& r) {
 results::TrialRecord record_from_json(const Json& j) {
   results::TrialRecord r;
   for (const auto& [k, v] : j.as_object()) {
-    if (k == "status") r.status = v.as_string();
-    else if (k == "reason") r.reason = v.as_string();
-    else r.values.emplace_back(k, v);
+    if (k == "status" || k == "reason") {
+      if (!v.is_string()) throw InputError("field '" + k + "': expected a string");
+      (k == "status" ? r.status : r.reason) = v.as_string();
+    } else {
+      r.values.emplace_back(k, v);
+    }
   }
   return r;
 }
@@ -33,6 +37,18 @@ std::string config_hash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
   return fmt::format("{:016x}", h);
+}
+
+results::Json journal_stamp(const JournalHeader& h) {
+  return Json(Json::Object{{"config_hash", h.config_hash}, {"seed", double(h.seed)}, {"shard", h.shard}});
+}
+
+std::string journal_line(const std::string& key, const Json& stamp, const Json& records) {
+  Json::Object o{{"key", key}};
+  if (stamp.is_object())
+    for (const auto& kv : stamp.as_object()) o.push_back(kv);
+  o.emplace_back("records", records);
+  return Json(std::move(o)).dump(0);
 }
 
 std::string JournalHeader::line() const {
@@ -46,31 +62,51 @@ std::string JournalHeader::line() const {
 }
 
 Journal read_journal(const fs::path& path) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(name + ": no journal to resume or merge (trials.jsonl of a bench run)");
+  if (fs::file_size(path, ec) > results::kMaxJsonBytes)
+    throw InputError(fmt::format("{}: larger than {} bytes: not a journal this run wrote", name, results::kMaxJsonBytes));
   std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": no journal to resume or merge (trials.jsonl of a bench run)");
+  if (!in) throw InputError(name + ": cannot read the journal");
   Journal j;
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path.string() + ": empty journal");
-  const Json h = Json::parse(line, path.string() + ":1");
-  const Json* version = h.find("journal");
-  if (!version || !version->is_number()) throw InputError(path.string() + ":1: not a symgrasp journal header");
-  j.header.experiment = h.find("experiment")->as_string();
-  j.header.config_path = h.find("config")->as_string();
-  j.header.config_hash = h.find("config_hash")->as_string();
-  j.header.seed = std::uint64_t(h.find("seed")->as_number());
-  j.header.shard = h.find("shard")->as_string();
-  int n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  if (lines.empty()) throw InputError(name + ": empty journal");
+  const std::string where = name + ":1";
+  const Json h = Json::parse(lines[0], where);
+  if (!h.is_object() || !h.find("journal")) throw InputError(where + ": not a symgrasp journal header");
+  if (results::json_number(h, "journal", where) != 1) throw InputError(where + ": journal version 1 expected");
+  j.header.experiment = results::json_string(h, "experiment", where);
+  j.header.config_path = results::json_string(h, "config", where);
+  j.header.config_hash = results::json_string(h, "config_hash", where);
+  const double seed = results::json_number(h, "seed", where);
+  if (!(seed >= 0 && seed < 9.007199254740992e15 && seed == std::floor(seed)))
+    throw InputError(where + ": field 'seed': expected a whole number >= 0");
+  j.header.seed = std::uint64_t(seed);
+  j.header.shard = results::json_string(h, "shard", where);
+  for (std::size_t n = 1; n < lines.size(); ++n) {
+    if (lines[n].empty()) continue;
+    const std::string at = name + ":" + std::to_string(n + 1);
     try {
-      const Json t = Json::parse(line, path.string() + ":" + std::to_string(n));
+      const Json t = Json::parse(lines[n], at);
+      // Every line says which run wrote it: lines of another run in the same folder are refused.
+      if (results::json_string(t, "config_hash", at) != j.header.config_hash ||
+          results::json_number(t, "seed", at) != double(j.header.seed) || results::json_string(t, "shard", at) != j.header.shard)
+        throw InputError(at + ": a trial of another run (config, seed or shard differ from the header's)");
       std::vector<results::TrialRecord> rows;
-      for (const Json& r : t.find("records")->as_array()) rows.push_back(record_from_json(r));
-      j.trials[t.find("key")->as_string()] = std::move(rows);
-    } catch (const std::exception& e) {
-      // Only a last line cut short by a kill is expected here.
-      spdlog::warn("{}:{}: skipping an incomplete journal line ({})", path.string(), n, e.what());
+      for (const Json& r : results::json_array(t, "records", at)) {
+        if (!r.is_object()) throw InputError(at + ": a record is not an object");
+        results::TrialRecord rec = record_from_json(r);
+        if (rec.status != "ok" && rec.status != "suspect" && rec.status != "failed" && rec.status != "skipped")
+          throw InputError(at + ": field 'status': '" + rec.status + "' is not ok, suspect, failed or skipped");
+        rows.push_back(std::move(rec));
+      }
+      j.trials[results::json_string(t, "key", at)] = std::move(rows);
+    } catch (const InputError& e) {
+      // Only the last line may be cut short (by a kill); anything else is not this run's journal.
+      if (n + 1 != lines.size()) throw;
+      spdlog::warn("{}: skipping an incomplete last journal line ({})", at, e.what());
     }
   }
   return j;

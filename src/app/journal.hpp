@@ -24,6 +24,10 @@ struct JournalHeader {
   std::string shard;  ///< "K/N", or "" for an unsharded run
   std::string line() const;
 };
+/// What stamps every trial line of a run's journal: config hash, seed and shard (as the header).
+results::Json journal_stamp(const JournalHeader& header);
+/// One trial's journal line (without the newline): key, the stamp's fields, records.
+std::string journal_line(const std::string& key, const results::Json& stamp, const results::Json& records);
 /// FNV-1a of the config file's text, hex: tells configs apart without storing them twice.
 std::string config_hash(const std::string& text);
 

@@ -1,5 +1,8 @@
 // bench: the symgrasp command line. It parses options and hands them to the app module.
 #include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <csignal>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -11,6 +14,9 @@
 #include "app/app.hpp"
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes writes fail with EFBIG, reported with the file's name,
+  // instead of killing the run without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   using namespace symgrasp;
   // Keep freed frame-sized buffers (depth images, clouds) in the heap instead of returning them to
   // the kernel: fresh pages fault on every frame (measured: a simulated frame 60 ms -> 11 ms).
@@ -81,6 +87,9 @@ int main(int argc, char** argv) {
                            "row (default identity: the camera frame)")->check(CLI::ExistingFile);
   complete_cmd->add_option("--seed", complete_seed, "seed of the completion's random stream (default 1)")
       ->check(CLI::NonNegativeNumber);
+  complete_cmd->add_option("--units", complete.units, "units of the cloud file: m (default) | cm | mm | auto (the unit "
+                           "that puts the cloud 0.5-4 m from the viewpoint, as a depth sensor sees it)")
+      ->check(CLI::IsMember({"m", "cm", "mm", "auto"}));
   complete_cmd->add_option("-o,--out", complete.out, "output folder")->required();
 
   app::GraspOptions grasp;
@@ -132,6 +141,15 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : int(ExitCode::kBadInput);
   }
   if (quiet) spdlog::set_level(spdlog::level::warn);
+  // Every vector an option gives is finite (CLI11 reads "nan" and "inf" as numbers).
+  for (const auto& [option, values] : std::vector<std::pair<const char*, const std::vector<double>*>>{
+           {"--viewpoint", &viewpoint}, {"--up", &up}, {"--table", &table}, {"--intrinsics", &complete.intrinsics},
+           {"--axis-point", &axis_point}, {"--axis-direction", &axis_direction}})
+    for (double v : *values)
+      if (!std::isfinite(v)) {
+        spdlog::error("{}: expected finite numbers, found {}", option, v);
+        return int(ExitCode::kBadInput);
+      }
 
   if (*run_cmd) {
     if (!out.empty()) run.out = out;
@@ -142,9 +160,15 @@ int main(int argc, char** argv) {
     run.resume = resume;
     if (!shard.empty()) {
       int k = 0, n = 0;
-      char tail = 0;
-      if (std::sscanf(shard.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n) {
-        spdlog::error("--shard '{}': expected K/N with 1 <= K <= N, e.g. 2/8", shard);
+      const auto slash = shard.find('/');
+      const auto digits = [](const std::string& t) {
+        return !t.empty() && t.size() <= 6 && t.find_first_not_of("0123456789") == std::string::npos;
+      };
+      const std::string ks = slash == std::string::npos ? "" : shard.substr(0, slash);
+      const std::string ns = slash == std::string::npos ? "" : shard.substr(slash + 1);
+      if (digits(ks) && digits(ns)) k = std::stoi(ks), n = std::stoi(ns);
+      if (!digits(ks) || !digits(ns) || n < 1 || k < 1 || k > n) {
+        spdlog::error("--shard '{}': expected K/N with 1 <= K <= N <= 999999, e.g. 2/8", shard);
         return int(ExitCode::kBadInput);
       }
       run.shard = std::make_pair(k, n);

@@ -8,7 +8,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <set>
 
@@ -50,6 +56,47 @@ void write_page(ExperimentContext& ctx, const Experiment& experiment, const resu
                         "normalization)."};
   report::write_html_page(page, ctx.out_dir() / "index.html");
   ctx.note_output("index.html");
+}
+
+/// An exclusive flock on OUT/.lock for as long as it lives; a second holder is bad input. Where
+/// the file system cannot lock, a warning.
+class OutputLock {
+ public:
+  explicit OutputLock(const fs::path& out) {
+    const fs::path path = out / ".lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(fmt::format("{}: cannot create the lock file: {}", path.string(), std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    const int e = errno;
+    if (e == EWOULDBLOCK) {
+      ::close(fd_);
+      throw InputError(fmt::format("{}: another bench run is writing this folder (it holds {}); wait for it to end "
+                                   "or give another --out", out.string(), path.string()));
+    }
+    spdlog::warn("{}: cannot lock the output folder ({}): concurrent runs into it are not detected", out.string(),
+                 std::strerror(e));
+  }
+  ~OutputLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+  }
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// Temporaries a killed or failed run left behind (write_file_atomic's names): under the lock no
+/// other writer can own them.
+void remove_temporaries(const fs::path& out) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(out, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file(ec) && is_temporary_file(it->path().filename().string())) stale.push_back(it->path());
+  for (const auto& p : stale) {
+    fs::remove(p, ec);
+    spdlog::info("removed {}, left by an earlier run", p.string());
+  }
 }
 
 }  // namespace
@@ -119,6 +166,7 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     int trials = 1;
     if (experiment.uses_locations) {
       locations = config.strings("locations", {"C3"}, "table locations: grid cells A1..D5 or placements P1..P5");
+      if (locations.empty()) config.fail("locations", "is empty: expected at least one table location");
       for (const auto& l : locations) {
         try {
           (void)table_location(l);
@@ -132,11 +180,23 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
     std::vector<io::ObjectSpec> specs = resolve_objects(config, *resolver);
     config.check_no_unknown_keys();
+    // Output files are named by safe_file_stem(name): two objects must not share one.
+    std::map<std::string, std::string> stems;
+    for (const auto& spec : specs) {
+      const auto [it, fresh] = stems.emplace(spec.file_stem(), spec.full_name());
+      if (!fresh && it->second != spec.full_name())
+        config.fail("objects", fmt::format("'{}' and '{}' would write the same files (as '{}'): rename one",
+                                           it->second, spec.full_name(), spec.file_stem()));
+    }
 
     const fs::path out_dir = options.out ? *options.out : fs::path("results") / name;
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (ec) throw InputError(out_dir.string() + ": cannot create the output folder: " + ec.message());
+    // One writer per output folder: a second run into it (another seed, a resume while the first
+    // still runs) is refused instead of mixing their journals.
+    const OutputLock lock(out_dir);
+    remove_temporaries(out_dir);
     spdlog::info("run '{}': experiment {}, {} objects, seed {}, {} threads -> {}", name, experiment_name,
                  specs.size(), seed, threads, out_dir.string());
 
@@ -157,10 +217,10 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
       for (const auto& [key, rows] : *merged) {
         results::Json recs = results::Json::array();
         for (const auto& r : rows) recs.push_back(record_json(r));
-        text += results::Json(results::Json::Object{{"key", key}, {"records", recs}}).dump(0) + "\n";
+        text += journal_line(key, journal_stamp(header), recs) + "\n";
       }
       write_file_atomic(journal.string(), text);
-      ctx.set_journal(journal, header.line(), false);
+      ctx.set_journal(journal, header.line(), false, journal_stamp(header));
     } else if (options.resume && fs::exists(journal)) {
       Journal j = read_journal(journal);
       if (j.header.experiment != header.experiment || j.header.config_hash != header.config_hash ||
@@ -169,10 +229,10 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
                          "with another --out");
       spdlog::info("resuming {}: {} trials done", out_dir.string(), j.trials.size());
       ctx.set_prior(std::move(j.trials), true);
-      ctx.set_journal(journal, header.line(), false);
+      ctx.set_journal(journal, header.line(), false, journal_stamp(header));
     } else {
       if (options.resume) spdlog::warn("{}: nothing to resume, starting the run", journal.string());
-      ctx.set_journal(journal, header.line(), true);
+      ctx.set_journal(journal, header.line(), true, journal_stamp(header));
     }
     if (options.shard) ctx.set_shard(options.shard->first, options.shard->second);
     // Every mesh loads before any trial: a broken file is bad input (exit 2), not a failed row.

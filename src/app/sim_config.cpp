@@ -11,8 +11,8 @@ sim::KinectCamera read_camera(const io::ConfigSection& config) {
   const io::ConfigSection c = config.section("camera", "the Kinect v1 depth camera");
   sim::KinectCamera cam;
   Intrinsics& K = cam.intrinsics;
-  K.width = int(c.integer("width", 640, "image width, px", 16, 8192));
-  K.height = int(c.integer("height", 480, "image height, px", 16, 8192));
+  K.width = int(c.integer("width", 640, "image width, px", 16, io::kMaxDepthImageSide));
+  K.height = int(c.integer("height", 480, "image height, px", 16, io::kMaxDepthImageSide));
   K.fx = c.number("fx", 525.0, "focal length x, px (the paper's authors' value)", 1.0, 1e5);
   K.fy = c.number("fy", 525.0, "focal length y, px", 1.0, 1e5);
   K.cx = c.number("cx", 320.0, "principal point x, px", 0.0, 8192.0);
@@ -29,6 +29,11 @@ sim::KinectCamera read_camera(const io::ConfigSection& config) {
   if (position.size() != 3) c.fail("position", "expected [x, y, z]");
   if (target.size() != 3) c.fail("look_at", "expected [x, y, z]");
   const Vec3 eye(position[0], position[1], position[2]), at(target[0], target[1], target[2]);
+  // A sensor beyond 100 m sees nothing of a table scene (and Embree's ray bounds give out far
+  // before floating point does).
+  constexpr double kMaxDistance = 100.0;
+  if (eye.norm() > kMaxDistance) c.fail("position", fmt::format("is {:.3g} m from the table's origin (at most {} m)", eye.norm(), kMaxDistance));
+  if (at.norm() > kMaxDistance) c.fail("look_at", fmt::format("is {:.3g} m from the table's origin (at most {} m)", at.norm(), kMaxDistance));
   if ((at - eye).norm() < 1e-6) c.fail("look_at", "must differ from position");
   cam.world_T_camera = look_at(eye, at);
   return cam;
@@ -89,7 +94,7 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config) {
 }
 
 std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t) {
-  return fmt::format("{}_{}_t{}", ctx.objects[t.object].spec.name, t.location, t.trial);
+  return fmt::format("{}_{}_t{}", ctx.objects[t.object].spec.file_stem(), t.location, t.trial);
 }
 
 FrameOutputs read_frame_outputs(const io::ConfigSection& config) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -94,6 +95,8 @@ Columns find_columns(const std::vector<std::string>& names, const std::string& f
 }
 
 void add_point(Cloud& cloud, const std::vector<double>& v, const Columns& c, const std::string& where) {
+  if (cloud.points.size() >= kMaxCloudPoints)
+    throw InputError(fmt::format("{}: more than {} points: not one object's view (split the file)", where, kMaxCloudPoints));
   const Vec3 p(v[c.x], v[c.y], v[c.z]);
   if (!p.allFinite()) throw InputError(where + ": point coordinates include NaN or Inf");
   cloud.points.push_back(p);
@@ -112,6 +115,10 @@ std::string slurp(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string() + ": cloud file not found");
   if (!fs::is_regular_file(path, ec)) throw InputError(path.string() + ": not a regular file (a cloud file was expected)");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > import_limits().max_file_bytes)
+    throw InputError(fmt::format("{}: {} bytes is more than the {} a cloud file may have (SYMGRASP_MAX_FILE_BYTES)",
+                                 path.string(), size, import_limits().max_file_bytes));
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -350,10 +357,32 @@ void check_shape(const Cloud& cloud, const std::string& file, std::vector<std::s
     warnings.push_back(fmt::format("{} of the {} points repeat an earlier point's position exactly", duplicates, n));
 }
 
+// The unit that puts the sensor-to-cloud distance in a depth sensor's range (0.5-4 m).
+double guess_metres_per_unit(const Cloud& cloud, const Vec3& viewpoint, const std::string& file,
+                             std::vector<std::string>& warnings) {
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : cloud.points) centroid += p;
+  centroid /= double(cloud.size());
+  const double d = (centroid - viewpoint).norm();
+  const std::pair<const char*, double> units[] = {{"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}};
+  double best = 1.0, best_miss = std::numeric_limits<double>::infinity();
+  const char* name = "m";
+  for (const auto& [u, s] : units) {
+    const double depth = d * s;
+    if (depth >= 0.5 && depth <= 4.0) return s;
+    const double miss = std::abs(std::log(depth / (depth < 0.5 ? 0.5 : 4.0)));
+    if (miss < best_miss) best_miss = miss, best = s, name = u;
+  }
+  warnings.push_back(fmt::format("units: the cloud is {:.4g} units from the sensor, which no unit (m, cm, mm) puts in "
+                                 "a depth sensor's 0.5-4 m: read as {} (give --units to be sure)", d, name));
+  (void)file;
+  return best;
+}
+
 }  // namespace
 
 Cloud parse_cloud(const std::string& bytes, const std::string& extension, const std::string& source,
-                  std::vector<std::string>* warnings) {
+                  std::vector<std::string>* warnings, const CloudUnits& units, double* metres_per_unit_used) {
   std::string ext = extension;
   for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
   Cloud cloud;
@@ -366,15 +395,21 @@ Cloud parse_cloud(const std::string& bytes, const std::string& extension, const 
   for (const Vec3& n : cloud.normals)
     if (n.isZero()) { cloud.normals.clear(); break; }
   std::vector<std::string> found;
+  const double scale = units.automatic ? guess_metres_per_unit(cloud, units.viewpoint, source, found) : units.metres_per_unit;
+  if (!(scale > 0) || !std::isfinite(scale)) throw std::invalid_argument("parse_cloud: metres_per_unit must be > 0");
+  if (scale != 1.0)
+    for (Vec3& p : cloud.points) p *= scale;
+  if (metres_per_unit_used) *metres_per_unit_used = scale;
   check_shape(cloud, source, found);
   if (warnings) warnings->insert(warnings->end(), found.begin(), found.end());
   return cloud;
 }
 
-Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings) {
+Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings, const CloudUnits& units,
+                 double* metres_per_unit_used) {
   const std::string data = slurp(path);
   std::vector<std::string> found;
-  Cloud cloud = parse_cloud(data, path.extension().string(), path.string(), &found);
+  Cloud cloud = parse_cloud(data, path.extension().string(), path.string(), &found, units, metres_per_unit_used);
   for (const auto& w : found) spdlog::warn("{}: {}", path.string(), w);
   if (warnings) warnings->insert(warnings->end(), found.begin(), found.end());
   return cloud;

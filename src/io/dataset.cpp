@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include <cctype>
+
 #include "io/io.hpp"
 
 #ifndef SYMGRASP_SOURCE_DIR
@@ -12,6 +14,21 @@
 #endif
 
 namespace symgrasp::io {
+
+std::string safe_file_stem(const std::string& name) {
+  std::string out;
+  out.reserve(name.size());
+  for (const char ch : name) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    const bool keep = (c < 0x80 && std::isalnum(c)) || c == '.' || c == '_' || c == '-';
+    out += keep ? ch : '_';
+  }
+  if (out.empty()) out = "_";
+  if (out[0] == '.') out[0] = '_';
+  return out;
+}
+
+std::string ObjectSpec::file_stem() const { return safe_file_stem(name); }
 namespace {
 
 const std::vector<std::string> kCategories{"rotational", "linear", "irregular", "unknown"};

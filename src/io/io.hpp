@@ -83,6 +83,42 @@ Mesh import_mesh(const fs::path& path);
 /// not read: geometry only). `source` names the input in errors.
 Mesh import_mesh_bytes(std::string bytes, const std::string& extension, const std::string& source);
 
+/// Limits of a mesh import. Defaults documented here; the environment overrides them
+/// (SYMGRASP_MAX_FILE_BYTES, SYMGRASP_IMPORT_MEMORY_BYTES, SYMGRASP_IMPORT_SECONDS).
+struct ImportLimits {
+  /// Largest mesh file, and largest file a mesh may refer to (glTF buffers, ...), bytes. 256 MiB.
+  std::uintmax_t max_file_bytes = std::uintmax_t(256) << 20;
+  /// Address space of the importer process (RLIMIT_AS), bytes. 2 GiB (not applied under ASan).
+  std::uintmax_t memory_bytes = std::uintmax_t(2) << 30;
+  double cpu_seconds = 30.0;   ///< CPU time of the importer process (RLIMIT_CPU), s. 30.
+  double wall_seconds = 30.0;  ///< wall-clock time before the importer is killed, s. 30.
+  /// Test hook of the helper: "crash", "abort", "hang", "allocate" or "spin" (tests only).
+  std::string test_fault;
+};
+/// The limits in force: the defaults, overridden by the environment variables named above.
+const ImportLimits& import_limits();
+/// Exit code of symgrasp-import when an allocation failed under its memory limit.
+inline constexpr int kImporterOutOfMemory = 3;
+
+/// \brief Imports a mesh of a format without our pre-check (glTF, GLB, Collada, DirectX, ...) in
+/// the helper process `symgrasp-import` (found as $SYMGRASP_IMPORTER, beside the running
+/// executable, or where the build put it), started with posix_spawn under RLIMIT_AS, RLIMIT_CPU
+/// and a wall-clock timeout; the mesh comes back through a pipe. A crash, abort, hang or limit is
+/// an InputError naming the file ("the importer crashed (signal 11, ...)", "... exceeded 2.15 GB of
+/// memory", "... timed out after 30 s"), as is every refusal of the helper.
+Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits);
+/// \brief assimp on `path` in this process, with a file system confined to the mesh's own folder:
+/// the mesh and the files it refers to (glTF buffers and images, Collada references, OBJ materials)
+/// open only as regular files inside that folder (links and `..` resolved first), at most
+/// limits.max_file_bytes each, read whole into memory; anything else is refused and the import
+/// fails with an InputError naming the reference. What the helper runs; not for `bench` itself.
+Mesh import_mesh_confined(const fs::path& path, const ImportLimits& limits);
+/// The helper's answer on its standard output: a header line, counts, then the raw vertices
+/// (double) and faces (int32).
+std::string encode_mesh(const Mesh& mesh);
+/// Reads encode_mesh's bytes back; InputError naming `source` when they are malformed.
+Mesh decode_mesh(const std::string& bytes, const std::string& source);
+
 /// Welds, removes degenerate faces, resolves units and up axis, rests on z = 0 and centres in
 /// x-y. Throws InputError (naming `source` as the input) when nothing is left or the size is
 /// absurd (largest extent under 2 mm or over 5 m after unit conversion). A closed, consistently
@@ -112,11 +148,26 @@ void write_obj(const Mesh& mesh, const fs::path& path);
 /// an empty cloud, and on clouds that cannot be a view of a surface: all points coinciding, all
 /// on one line, or spanning more than kMaxCloudExtent (a file in millimetres). Warnings (logged,
 /// and appended to `warnings` when given): coplanar points, duplicate points.
-Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings = nullptr);
+/// The units of a cloud file. One rule for meshes and clouds (CONVENTIONS §6): a given unit is
+/// used as it is; `automatic` reads the distance from the sensor to the cloud's centroid in file
+/// units and takes the unit (m, cm, mm) that puts it in a depth sensor's range, 0.5-4 m (a
+/// camera-frame cloud: the viewpoint is the origin), with a warning naming the guess when no unit
+/// does (then the nearest).
+struct CloudUnits {
+  double metres_per_unit = 1.0;  ///< used unless `automatic`
+  bool automatic = false;
+  Vec3 viewpoint = Vec3::Zero();  ///< in file units, for `automatic`
+};
+/// Most points a cloud file may hold (a Kinect v1 frame has 307 200 pixels). 2 000 000.
+inline constexpr std::size_t kMaxCloudPoints = 2000000;
+/// `units` converts the points to metres; `metres_per_unit_used`, when given, receives the scale applied.
+Cloud read_cloud(const fs::path& path, std::vector<std::string>* warnings = nullptr, const CloudUnits& units = {},
+                 double* metres_per_unit_used = nullptr);
 /// read_cloud on bytes in memory; `extension` (".ply", ".pcd", ".txt", ...) picks the format and
 /// `source` names the input in errors. Warnings are appended to `warnings`, not logged.
 Cloud parse_cloud(const std::string& bytes, const std::string& extension, const std::string& source,
-                  std::vector<std::string>* warnings = nullptr);
+                  std::vector<std::string>* warnings = nullptr, const CloudUnits& units = {},
+                  double* metres_per_unit_used = nullptr);
 /// Largest extent of a cloud, metres: a depth sensor sees a few metres (Kinect v1: 0.5-4 m).
 inline constexpr double kMaxCloudExtent = 10.0;
 /// A cloud whose spread across its main direction (second principal axis) is at most this
@@ -267,7 +318,14 @@ struct ObjectSpec {
   std::optional<ProceduralShape> procedural;  ///< set for generated objects
   std::string shape_kind;  ///< as written in the manifest: revolve, spheroid, box, rounded_box, extrude, mesh
   std::string full_name() const { return dataset + "/" + name; }
+  /// The name as it appears in file names (safe_file_stem of `name`).
+  std::string file_stem() const;
 };
+
+/// \brief The one sanitizer from names to file names: letters, digits, '.', '_' and '-' are kept,
+/// every other byte (separators, spaces, non-ASCII) becomes '_', and a leading '.' becomes '_', so
+/// the result names a file inside the folder it is joined to ("../../x" -> "_._.._x"). Empty -> "_".
+std::string safe_file_stem(const std::string& name);
 
 /// Where the datasets live; each path can be overridden by config, CLI or environment.
 struct DatasetPaths {

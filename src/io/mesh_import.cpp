@@ -1,13 +1,21 @@
 // Mesh import through assimp and normalization into the object frame (DESIGN §4).
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <assimp/MemoryIOWrapper.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <memory>
+#include <new>
 #include <sstream>
 
 #include "io/io.hpp"
@@ -76,6 +84,81 @@ Mesh mesh_of_scene(const aiScene* scene, const Assimp::Importer& importer, const
   return mesh;
 }
 
+/// The only door assimp has inside the helper: regular files inside `folder` (after resolving
+/// links and `..`), at most `max_bytes` each, read whole into memory. Every refusal is recorded.
+class ConfinedIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  ConfinedIOSystem(fs::path folder, std::uintmax_t max_bytes) : folder_(std::move(folder)), max_bytes_(max_bytes) {}
+
+  bool Exists(const char* file) const override {
+    std::error_code ec;
+    const fs::path p = resolve(file);
+    return !p.empty() && fs::is_regular_file(p, ec);
+  }
+
+  Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
+    if (std::strchr(mode, 'w') || std::strchr(mode, 'a') || std::strchr(mode, '+')) {
+      refusals.push_back(fmt::format("'{}' (opened for writing)", file));
+      return nullptr;
+    }
+    const fs::path p = resolve(file);
+    if (p.empty()) {
+      refusals.push_back(fmt::format("'{}' (outside the mesh's folder {})", as_written(file), folder_.string()));
+      return nullptr;
+    }
+    // Opened without blocking and checked on the open descriptor: a FIFO or a device is refused
+    // even if the name was swapped after the check.
+    const int fd = ::open(p.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return nullptr;  // a missing file: assimp reports it
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd);
+      refusals.push_back(fmt::format("'{}' (not a regular file)", as_written(file)));
+      return nullptr;
+    }
+    if (std::uintmax_t(st.st_size) > max_bytes_) {
+      ::close(fd);
+      refusals.push_back(fmt::format("'{}' ({} bytes, more than the {} allowed)", as_written(file), st.st_size, max_bytes_));
+      return nullptr;
+    }
+    auto* buffer = new std::uint8_t[std::size_t(st.st_size) + 1];
+    std::size_t got = 0;
+    while (got < std::size_t(st.st_size)) {
+      const ssize_t n = ::read(fd, buffer + got, std::size_t(st.st_size) - got);
+      if (n <= 0) break;
+      got += std::size_t(n);
+    }
+    ::close(fd);
+    return new Assimp::MemoryIOStream(buffer, got, true);
+  }
+
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+  std::vector<std::string> refusals;
+
+ private:
+  // The reference as the mesh wrote it: assimp prefixes the mesh's folder.
+  std::string as_written(const char* file) const {
+    const std::string f = file, prefix = folder_.string() + "/";
+    return f.compare(0, prefix.size(), prefix) == 0 ? f.substr(prefix.size()) : f;
+  }
+
+  // The canonical path of `file` if it lies inside the folder, else empty.
+  fs::path resolve(const char* file) const {
+    std::error_code ec;
+    fs::path p(file);
+    if (p.is_relative()) p = fs::current_path(ec) / p;
+    const fs::path canonical = fs::weakly_canonical(p, ec);
+    if (ec) return {};
+    const auto rel = canonical.lexically_relative(folder_);
+    if (rel.empty() || *rel.begin() == "..") return {};
+    return canonical;
+  }
+
+  fs::path folder_;
+  std::uintmax_t max_bytes_;
+};
+
 // Rotation taking the file's up axis to +z (a proper rotation, so orientation is kept).
 Eigen::Matrix3d up_to_z(const std::string& up, const std::string& source) {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
@@ -118,6 +201,23 @@ std::string to_string(LengthUnit unit) {
   return "?";
 }
 
+Mesh import_mesh_confined(const fs::path& path, const ImportLimits& limits) {
+  const std::string name = path.string();
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  auto io = std::make_unique<ConfinedIOSystem>(canonical.parent_path(), limits.max_file_bytes);
+  ConfinedIOSystem* door = io.get();
+  Assimp::Importer importer;
+  importer.SetIOHandler(io.release());  // the importer owns it
+  const aiScene* scene = importer.ReadFile(canonical.string(), kImportFlags);
+  if (!door->refusals.empty())
+    throw InputError(fmt::format("{}: the mesh refers to {}: references must be regular files inside the mesh's folder",
+                                 name, door->refusals.front()));
+  // assimp catches an allocation that failed under the memory limit and reports it as its error.
+  if (!scene && std::string(importer.GetErrorString()).find("bad_alloc") != std::string::npos) throw std::bad_alloc();
+  return mesh_of_scene(scene, importer, name);
+}
+
 Mesh import_mesh_bytes(std::string bytes, const std::string& extension, const std::string& source) {
   const std::string ext = lower(extension);
   if (!mesh_format_is_checked(ext))
@@ -145,6 +245,10 @@ Mesh import_mesh(const fs::path& path) {
                      "' (expected one assimp reads: .obj .stl .ply .dae .gltf .glb .off ...)");
   // Untrusted bytes never reach assimp unchecked where its readers are known to crash or hang:
   // the pre-check parses the whole file, and assimp reads those same bytes (CONVENTIONS §6).
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > import_limits().max_file_bytes)
+    throw InputError(fmt::format("{}: {} bytes is more than the {} a mesh file may have (SYMGRASP_MAX_FILE_BYTES)", name,
+                                 size, import_limits().max_file_bytes));
   if (mesh_format_is_checked(ext)) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream bytes;
@@ -152,8 +256,9 @@ Mesh import_mesh(const fs::path& path) {
     if (!in) throw InputError(name + ": cannot read the mesh file");
     return import_mesh_bytes(std::move(bytes).str(), ext, name);
   }
-  // Other formats (glTF with its buffers, Collada, ...) are read by assimp from the file system.
-  return mesh_of_scene(importer.ReadFile(path.string(), kImportFlags), importer, name);
+  // Other formats (glTF with its buffers, Collada, DirectX, ...) are read by assimp in the
+  // helper process, under limits, confined to the mesh's folder (isolated_import.cpp).
+  return import_mesh_isolated(path, import_limits());
 }
 
 NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,

@@ -72,7 +72,7 @@ Line procedural_axis(const ProceduralShape& s) {
 
 void materialize_procedural(ObjectSpec& spec, const fs::path& folder) {
   const Mesh m = build_procedural_mesh(spec);
-  const fs::path path = folder / (spec.name + ".obj");
+  const fs::path path = folder / (spec.file_stem() + ".obj");
   // Regenerate unless an identical file is there (parallel runs may share the folder).
   std::string current;
   {

@@ -40,8 +40,9 @@ Baseline read_baseline(const fs::path& path) {
     const Json *g = m.find("group"), *n = m.find("metric"), *s = m.find("stat"), *v = m.find("value"),
                *t = m.find("tolerance");
     if (!g || !n || !s || !v || !t || !g->is_string() || !n->is_string() || !s->is_string() ||
-        !(t->is_number() && t->as_number() >= 0))
-      throw InputError(src + ": every metric needs group, metric, stat, value and a tolerance >= 0");
+        !(v->is_number() || v->is_null()) || !(t->is_number() && t->as_number() >= 0))
+      throw InputError(src + ": every metric needs group, metric and stat (strings), a value (a number or null) and a "
+                       "tolerance >= 0");
     BaselineEntry e;
     e.summary = {g->as_string(), n->as_string(), s->as_string(), v->as_number(), 0};
     e.tolerance = t->as_number();

@@ -14,6 +14,11 @@
 
 namespace symgrasp::results {
 
+/// Largest JSON document parse() reads (results, baselines, journals), bytes: 256 MiB.
+inline constexpr std::size_t kMaxJsonBytes = std::size_t(256) << 20;
+/// Deepest nesting parse() accepts: symgrasp's own files nest 4 levels.
+inline constexpr int kMaxJsonDepth = 64;
+
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------------------------
@@ -64,14 +69,25 @@ class Json {
 
   /// Pretty-printed with two-space indent; numbers in the shortest form that reads back exactly.
   std::string dump(int indent = 2) const;
-  /// Parses JSON text; InputError naming `source` (with line:column) when it is not JSON.
+  /// Parses JSON text (nlohmann-json); InputError naming `source` when it is not JSON, is larger
+  /// than kMaxJsonBytes or nests deeper than kMaxJsonDepth. No aliases, comments or NaN.
   static Json parse(const std::string& text, const std::string& source);
+  /// parse() of a file (regular files only, size checked before reading).
   static Json parse_file(const fs::path& path);
+  /// A YAML document (a config's text, already read by the config reader) as a Json value.
+  static Json parse_yaml(const std::string& text, const std::string& source);
 
  private:
   std::variant<std::monostate, bool, double, std::string, Array, Object> value_;
   void dump_to(std::string& out, int indent, int depth) const;
 };
+
+/// Typed fields of an object read from a file (`source` names it, with a line where there is one):
+/// InputError "SOURCE: field 'KEY': expected a number, found a string" (or "missing").
+const Json& json_field(const Json& object, const std::string& key, const std::string& source);
+double json_number(const Json& object, const std::string& key, const std::string& source);
+const std::string& json_string(const Json& object, const std::string& key, const std::string& source);
+const Json::Array& json_array(const Json& object, const std::string& key, const std::string& source);
 
 // ---------------------------------------------------------------------------------------------
 // Metric registry (metrics.cpp): one place that says what each number means, so tables, checks

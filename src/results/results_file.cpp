@@ -17,7 +17,7 @@ Json make_results_json(const RunInfo& run, const std::vector<TrialRecord>& recor
   doc["run"] = Json(Json::Object{{"name", run.name}, {"experiment", run.experiment}, {"config", run.config_path},
                                  {"seed", static_cast<double>(run.seed)}, {"threads", run.threads},
                                  {"wall_ms", run.wall_ms}});
-  doc["config"] = run.config_text.empty() ? Json() : Json::parse(run.config_text, run.config_path);  // YAML is read as JSON
+  doc["config"] = run.config_text.empty() ? Json() : Json::parse_yaml(run.config_text, run.config_path);
   std::size_t ok = 0, suspect = 0, failed = 0, skipped = 0;
   for (const auto& r : records) {
     if (r.status == "ok") ++ok;
@@ -55,8 +55,9 @@ std::vector<SummaryEntry> read_summaries(const Json& results, const std::string&
   std::vector<SummaryEntry> out;
   for (const Json& s : sums->as_array()) {
     const Json *g = s.find("group"), *m = s.find("metric"), *st = s.find("stat"), *v = s.find("value");
-    if (!g || !m || !st || !v || !g->is_string() || !m->is_string() || !st->is_string())
-      throw InputError(source + ": a summary lacks group, metric, stat or value");
+    if (!g || !m || !st || !v || !g->is_string() || !m->is_string() || !st->is_string() ||
+        !(v->is_number() || v->is_null()))
+      throw InputError(source + ": a summary needs group, metric and stat (strings) and a value (a number or null)");
     const Json* c = s.find("count");
     out.push_back({g->as_string(), m->as_string(), st->as_string(), v->as_number(),
                    c && c->is_number() ? std::size_t(c->as_number()) : 0});

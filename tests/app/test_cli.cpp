@@ -552,3 +552,140 @@ TEST(Cli, ShardsMergeToTheSingleRun) {
   const BenchRun partial = bench("merge " + s1.string() + " --out " + scratch("shard_partial").string());
   EXPECT_EQ(partial.code, 2) << partial.output;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Untrusted input stays in its box (each case is exit 2 naming the file, key or option).
+
+TEST(Cli, ObjectNamesNeverEscapeTheOutputFolder) {
+  const fs::path d = scratch("escape");
+  write(d / "cube.obj", "v 0 0 0\nv 0.05 0 0\nv 0.05 0.05 0\nv 0 0.05 0\nv 0 0 0.05\nv 0.05 0 0.05\nv 0.05 0.05 0.05\n"
+                        "v 0 0.05 0.05\nf 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  fs::create_directories(d / "a" / "b");
+  const fs::path c = write(d / "a" / "b" / "c.yaml", "experiment: simulate\nobjects: [{name: \"../../esc\", mesh: ../../cube.obj, units: m}]\n"
+                                                     "locations: [C3]\n");
+  const BenchRun r = bench("run --config " + c.string() + " --out " + (d / "a" / "b" / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const auto& entry : fs::recursive_directory_iterator(d)) {
+    const fs::path rel = fs::relative(entry.path(), d);
+    const std::string first = rel.begin()->string();
+    EXPECT_TRUE(first == "cube.obj" || first == "a") << "written outside --out: " << entry.path();
+    if (first == "a" && rel.string().find("out") == std::string::npos)
+      EXPECT_TRUE(rel == fs::path("a") || rel == fs::path("a/b") || rel == fs::path("a/b/c.yaml")) << entry.path();
+  }
+  EXPECT_TRUE(fs::exists(d / "a" / "b" / "out" / "clouds" / "_._.._esc_C3_t0.ply"));
+  // Two names that sanitize alike are refused.
+  const fs::path c2 = write(d / "c2.yaml", "experiment: dataset\nobjects: [{name: \"x/y\", mesh: cube.obj, units: m}, "
+                                           "{name: \"x_y\", mesh: cube.obj, units: m}]\n");
+  const BenchRun r2 = bench("run --config " + c2.string() + " --out " + (d / "out2").string());
+  EXPECT_EQ(r2.code, 2) << r2.output;
+  EXPECT_NE(r2.output.find("would write the same files"), std::string::npos) << r2.output;
+}
+
+TEST(Cli, JsonInputsAreParsedStrictlyAndValidated) {
+  const fs::path d = scratch("json");
+  // The alias bomb yaml-cpp expanded: not JSON at all.
+  std::string bomb = "{\"schema_version\":1,\"summaries\":[],\"a0\":&a0 [\"lol\",\"lol\"],\"a1\":&a1 [*a0,*a0]}";
+  const fs::path results = write(d / "bomb.json", bomb);
+  BenchRun r = bench("check --baseline results/baseline/ci-dataset.json --results " + results.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not valid JSON"), std::string::npos) << r.output;
+  // Deep nesting is refused before anything recurses on it.
+  const fs::path deep = write(d / "deep.json", std::string(100000, '[') + std::string(100000, ']'));
+  r = bench("check --baseline results/baseline/ci-dataset.json --results " + deep.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("nested deeper than"), std::string::npos) << r.output;
+  // A baseline whose tolerance is a string: exit 2 naming the file.
+  const fs::path baseline = write(d / "baseline.json", "{\"schema_version\":1,\"metrics\":[{\"group\":\"all\",\"metric\":"
+                                  "\"failed_trials\",\"stat\":\"value\",\"value\":\"zero\",\"tolerance\":0}]}");
+  const fs::path ok_results = write(d / "ok.json", "{\"schema_version\":1,\"summaries\":[]}");
+  r = bench("check --baseline " + baseline.string() + " --results " + ok_results.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(baseline.string()), std::string::npos) << r.output;
+}
+
+TEST(Cli, CraftedJournalsAreRefusedAndTheOutputFolderIsLocked) {
+  const fs::path d = scratch("journal");
+  const std::string run = "run --config benchmarks/ci-table1.yaml --report off --out " + d.string();
+  for (const std::string& journal :
+       {std::string("{\"journal\":1}\n"),
+        std::string("{\"journal\":1,\"experiment\":\"table1\",\"config\":\"x\",\"config_hash\":\"0\",\"seed\":\"one\","
+                    "\"shard\":\"\"}\n"),
+        std::string("{\"journal\":1,\"experiment\":\"table1\",\"config\":\"x\",\"config_hash\":\"0\",\"seed\":1,\"shard\":\"\"}\n"
+                    "{\"key\":\"k\",\"config_hash\":\"0\",\"seed\":1,\"shard\":\"\"}\n{\"key\":\"k2\"}\n"
+                    "{\"key\":\"k3\",\"config_hash\":\"0\",\"seed\":1,\"shard\":\"\",\"records\":[]}\n"),
+        std::string("{\"a\":&a [1,1],\"b\":[*a,*a]}\n")}) {
+    write(d / "trials.jsonl", journal);
+    const BenchRun r = bench(run + " --resume");
+    EXPECT_EQ(r.code, 2) << journal << r.output;
+    EXPECT_NE(r.output.find("trials.jsonl"), std::string::npos) << r.output;
+  }
+  // A second writer while the first holds the folder's lock is refused; the first completes.
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string first = std::string("cd ") + SYMGRASP_SOURCE_DIR + " && " + SYMGRASP_BENCH_EXE + " " + run +
+                            " --seed 1 > " + (d.parent_path() / "symgrasp_first.log").string() + " 2>&1 &";
+  ASSERT_EQ(std::system(first.c_str()), 0);
+  for (int i = 0; i < 100 && !fs::exists(d / ".lock"); ++i) ::usleep(20000);
+  ::usleep(200000);
+  const BenchRun second = bench(run + " --seed 2");
+  EXPECT_EQ(second.code, 2) << second.output;
+  EXPECT_NE(second.output.find("another bench run is writing this folder"), std::string::npos) << second.output;
+  for (int i = 0; i < 600 && !fs::exists(d / "results.json"); ++i) ::usleep(100000);
+  ::usleep(300000);
+  EXPECT_TRUE(fs::exists(d / "results.json"));
+}
+
+TEST(Cli, OutOfRangeAndNonFiniteInputsAreExit2NamingTheKeyOrOption) {
+  const fs::path d = scratch("ranges");
+  const struct {
+    std::string config, key;
+  } configs[] = {
+      {"experiment: simulate\nobjects: [soda_can]\ncamera: {position: [1e20, 0, 0.75]}\n", "camera.position"},
+      {"experiment: simulate\nobjects: [soda_can]\ncamera: {width: 8192}\n", "camera.width"},
+      {"experiment: table1\nobjects: [soda_can]\nsuperquadric: {voxel_scales: [-0.01]}\n", "superquadric.voxel_scales"},
+      {"experiment: simulate\nobjects: [soda_can]\nlocations: []\n", "locations"},
+  };
+  for (const auto& c : configs) {
+    const fs::path file = write(d / "c.yaml", c.config);
+    const BenchRun r = bench("run --config " + file.string() + " --out " + (d / "out").string());
+    EXPECT_EQ(r.code, 2) << c.config << r.output;
+    EXPECT_NE(r.output.find("'" + c.key + "'"), std::string::npos) << c.config << r.output;
+  }
+  BenchRun r = bench("run --config benchmarks/ci-table1.yaml --shard 1/4294967298 --out " + (d / "s").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--shard"), std::string::npos) << r.output;
+  const fs::path cloud = write(d / "cloud.xyz", "0 0 1\n0.01 0 1\n0 0.01 1\n0.01 0.01 1.01\n");
+  for (const std::string& option : {std::string("--viewpoint=nan,nan,nan"), std::string("--viewpoint=inf,0,0"),
+                                    std::string("--up=nan,0,0"), std::string("--table=0,0,nan,0")}) {
+    r = bench("complete --cloud " + cloud.string() + " " + option + " --out " + (d / "c").string());
+    EXPECT_EQ(r.code, 2) << option << r.output;
+    EXPECT_NE(r.output.find(option.substr(0, option.find('='))), std::string::npos) << r.output;
+  }
+  write(d / "tri.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0.05\nf 1 2 3\n");
+  r = bench("grasp --mesh " + (d / "tri.obj").string() + " --units m --out " + (d / "g").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("encloses no volume"), std::string::npos) << r.output;
+  r = bench("grasp --mesh " + (d / "tri.obj").string() + " --axis-direction=nan,0,1 --out " + (d / "g").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+}
+
+// A full disk (RLIMIT_FSIZE through the shell's ulimit -f) is exit 2 with the system's reason and
+// leaves no temporary file; --resume completes once there is room again.
+TEST(Cli, AFullDiskIsExit2WithTheReasonAndResumeCompletes) {
+  const fs::path d = scratch("diskfull");
+  const fs::path out = d / "out";
+  // SIGXFSZ ignored (as a shell can leave it): the write then fails with EFBIG instead of killing.
+  const std::string cmd = std::string("cd ") + SYMGRASP_SOURCE_DIR + " && (trap '' XFSZ; ulimit -f 64; exec " + SYMGRASP_BENCH_EXE +
+                          " run --config benchmarks/ci-table1.yaml --report on --out " + out.string() + ") > " +
+                          (d / "log.txt").string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string log = read(d / "log.txt");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;  // EFBIG: the system's reason
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  const BenchRun r = bench("run --config benchmarks/ci-table1.yaml --report on --resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+}

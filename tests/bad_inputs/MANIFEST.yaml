@@ -100,6 +100,19 @@ cases:
   - {name: mesh_broken_gltf, kind: mesh, file: meshes/broken.gltf, expect: exit2, message: "assimp could not read the mesh",
      assimp: error}
   - {name: mesh_directory, kind: mesh, generate: directory, file: cup.obj, expect: exit2, message: "not a regular file"}
+  # Formats without our pre-check run in the isolated importer (symgrasp-import): what kills
+  # assimp there is a refusal naming the file (issue 14).
+  - {name: mesh_directx_normal_index, kind: mesh, file: meshes/directx_normal_index.x, expect: exit2,
+     message: "the importer crashed", assimp: crash, note: "a normal index of 10^8: SIGSEGV in assimp 5.2.5"}
+  - {name: mesh_nff_negative_count, kind: mesh, file: meshes/nff_negative_count.nff, expect: exit2,
+     message: "the importer crashed", assimp: crash, note: "a polygon of -2^31 vertices: SIGABRT in assimp"}
+  - {name: mesh_md5_bad_index, kind: mesh, file: meshes/md5_bad_index.md5mesh, expect: exit2,
+     message: "the importer crashed", assimp: crash, note: "a triangle index of 2^32 - 1: SIGSEGV in assimp"}
+  - {name: mesh_collada_huge_index, kind: mesh, file: meshes/collada_huge_index.dae, expect: exit2,
+     message: "the importer exceeded",
+     note: "a triangle index of 1e30: assimp allocates without bound (8.7 GB at 60 s); the helper's 2 GiB limit ends it"}
+  - {name: mesh_gltf_buffer_outside_folder, kind: mesh, file: meshes/escape/escape.gltf, expect: exit2,
+     message: "outside the mesh's folder", note: "a buffer uri climbing out of the mesh's folder: loaded before issue 14"}
 
   # ------------------------------------------------------------------------------------------
   # Configs, run as `bench run --config FILE --out DIR`.

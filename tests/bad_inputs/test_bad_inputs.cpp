@@ -454,8 +454,9 @@ TEST(Manifest, CoversTheIssueAndEveryCommittedFile) {
   EXPECT_TRUE(outcomes["config"].count("exit2") && outcomes["config"].count("failed_row"));
   // No committed input is left out of the manifest.
   for (const char* folder : {"meshes", "configs", "clouds"})
-    for (const auto& e : fs::directory_iterator(kCorpus / folder))
-      EXPECT_EQ(files.count(std::string(folder) + "/" + e.path().filename().string()), 1u) << e.path();
+    for (const auto& e : fs::recursive_directory_iterator(kCorpus / folder))
+      if (e.is_regular_file())
+        EXPECT_EQ(files.count(fs::relative(e.path(), kCorpus).string()), 1u) << e.path();
 }
 
 // What raw assimp does with `path` in a child process: crash, hang, accepts or error.
@@ -493,8 +494,12 @@ TEST(Isolation, RawAssimpOutcomeIsAsRecorded) {
         << c.name << ": Debian's assimp no longer behaves as MANIFEST.yaml records (library changed?)";
     if (c.assimp == "crash" || c.assimp == "hang") {
       ++dangerous;
-      // The pre-check refuses it from the bytes alone, before any importer runs.
-      EXPECT_THROW(io::check_mesh_file(read(input), input.extension().string(), input.string()), InputError) << c.name;
+      // A pre-checked format: the pre-check refuses it from the bytes alone, before any importer
+      // runs. Any other format: the isolated importer contains it.
+      if (io::mesh_format_is_checked(input.extension().string()))
+        EXPECT_THROW(io::check_mesh_file(read(input), input.extension().string(), input.string()), InputError) << c.name;
+      else
+        EXPECT_THROW(io::import_mesh(input), InputError) << c.name;
     }
   }
   EXPECT_GE(dangerous, 4);  // the corpus really exercises the isolation

@@ -29,7 +29,7 @@ TEST(Json, RoundTripsThroughTheParserKeepingOrderAndTypes) {
 
 TEST(Json, ReadsYamlConfigsAsJsonWithTheirTypes) {
   // results.json echoes the config file: quoted scalars stay strings, plain ones are typed.
-  const Json c = Json::parse("a: 1\nb: \"2\"\nc: [x, true]\nd: {e: 2.5}\n", "t.yaml");
+  const Json c = Json::parse_yaml("a: 1\nb: \"2\"\nc: [x, true]\nd: {e: 2.5}\n", "t.yaml");
   EXPECT_EQ(c.dump(0), R"({"a":1,"b":"2","c":["x", true],"d":{"e":2.5}})");
 }
 
@@ -113,4 +113,29 @@ TEST(Check, BaselineFileRoundTrip) {
   EXPECT_EQ(back.entries[0].summary.key(), "all/accuracy_mm/mean");
   EXPECT_DOUBLE_EQ(back.entries[0].tolerance, find_metric("accuracy_mm")->default_tolerance);
   EXPECT_EQ(back.name, "ci-x");
+}
+
+// Files from others: strict JSON, bounded depth; what is written is valid UTF-8 whatever the bytes.
+TEST(JsonSafety, ParsesStrictlyWithBoundedDepthAndWritesValidUtf8) {
+  using symgrasp::results::Json;
+  EXPECT_THROW(Json::parse("{\"a\": &x [1], \"b\": *x}", "t"), symgrasp::InputError);   // YAML aliases
+  EXPECT_THROW(Json::parse("{\"a\": 1, // comment\n}", "t"), symgrasp::InputError);
+  EXPECT_THROW(Json::parse(std::string(200, '[') + std::string(200, ']'), "t"), symgrasp::InputError);
+  EXPECT_NO_THROW(Json::parse(std::string(60, '[') + std::string(60, ']'), "t"));
+  const Json j = Json::parse("{\"z\": 1, \"a\": [true, null, \"x\"]}", "t");
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.as_object().front().first, "z");  // order kept
+  EXPECT_TRUE(std::isnan(j.find("a")->as_array()[1].as_number()));
+  // A name with byte 0xFF (Latin-1 ÿ) and a valid two-byte sequence (é).
+  const std::string dumped = Json(std::string("a\xff" "b\xc3\xa9")).dump();
+  EXPECT_EQ(dumped, "\"a\\ufffdb\xc3\xa9\"");
+  EXPECT_EQ(Json::parse(dumped, "t").as_string(), "a\xef\xbf\xbd" "b\xc3\xa9");
+  // Typed fields name the source and the key.
+  try {
+    symgrasp::results::json_number(j, "z2", "file.json:3");
+    FAIL();
+  } catch (const symgrasp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("file.json:3: field 'z2': expected a value, missing"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(symgrasp::results::json_string(j, "z", "f"), symgrasp::InputError);
 }
