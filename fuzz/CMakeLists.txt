@@ -5,7 +5,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SYMGRASP_FUZZ needs clang (CXX=clang++-14): libFuzzer is part of clang")
 endif()
-foreach(target config mesh cloud)
+foreach(target config mesh cloud scene)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE symgrasp::io)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -1,8 +1,9 @@
 symgrasp_module(io
   SOURCES mesh_import.cpp mesh_check.cpp mesh_export.cpp config.cpp dataset.cpp procedural.cpp cloud_io.cpp images.cpp
-          isolated_import.cpp
+          isolated_import.cpp scene_check.cpp
   PUBLIC symgrasp::core
-  PRIVATE assimp::assimp yaml-cpp fmt::fmt spdlog::spdlog opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE assimp::assimp yaml-cpp fmt::fmt spdlog::spdlog opencv_core opencv_imgproc opencv_imgcodecs
+          nlohmann_json::nlohmann_json pugixml::pugixml)
 target_compile_definitions(symgrasp_io PRIVATE SYMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SYMGRASP_IMPORTER_BUILD_PATH="${CMAKE_BINARY_DIR}/bin/symgrasp-import")
 

@@ -83,6 +83,19 @@ Mesh import_mesh(const fs::path& path);
 /// not read: geometry only). `source` names the input in errors.
 Mesh import_mesh_bytes(std::string bytes, const std::string& extension, const std::string& source);
 
+/// True for the formats check_scene_file parses: .gltf, .glb, .dae (any case).
+bool scene_format_is_checked(const std::string& extension);
+/// \brief Structural pre-check of a glTF 2.0 (.gltf JSON or .glb) or Collada (.dae) file before the
+/// isolated importer reads it. glTF: the GLB header and chunks, every buffer's bytes present (the
+/// BIN chunk, a base64 data URI, or a regular file inside `folder` of at most `max_bytes`), buffer
+/// views inside their buffers, accessors inside their views (offset + stride·(count − 1) + element
+/// size), attribute and index accessors that exist, every index below the POSITION count; sparse
+/// accessors are refused. Collada (pugixml): arrays whose count matches their values, all finite;
+/// accessors inside their arrays; every primitive index a whole number below the largest accessor
+/// count, and as many indices as the counts announce. InputError naming `source` and the element.
+void check_scene_file(std::string_view bytes, const std::string& extension, const std::string& source,
+                      const fs::path& folder, std::uintmax_t max_bytes);
+
 /// Limits of a mesh import. Defaults documented here; the environment overrides them
 /// (SYMGRASP_MAX_FILE_BYTES, SYMGRASP_IMPORT_MEMORY_BYTES, SYMGRASP_IMPORT_SECONDS).
 struct ImportLimits {

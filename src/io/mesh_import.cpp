@@ -257,7 +257,16 @@ Mesh import_mesh(const fs::path& path) {
     return import_mesh_bytes(std::move(bytes).str(), ext, name);
   }
   // Other formats (glTF with its buffers, Collada, DirectX, ...) are read by assimp in the
-  // helper process, under limits, confined to the mesh's folder (isolated_import.cpp).
+  // helper process, under limits, confined to the mesh's folder (isolated_import.cpp); glTF, GLB
+  // and Collada are pre-checked here first (scene_check.cpp).
+  if (scene_format_is_checked(ext)) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in) throw InputError(name + ": cannot read the mesh file");
+    check_scene_file(bytes.str(), ext, name, path.parent_path().empty() ? fs::path(".") : path.parent_path(),
+                     import_limits().max_file_bytes);
+  }
   return import_mesh_isolated(path, import_limits());
 }
 

@@ -97,8 +97,8 @@ cases:
   - {name: mesh_unreadable_step, kind: mesh, file: meshes/unreadable.step, expect: exit2,
      message: "assimp could not read the mesh", assimp: error,
      note: "an extension assimp claims, content it cannot read: not pre-checked, assimp's error is passed on"}
-  - {name: mesh_broken_gltf, kind: mesh, file: meshes/broken.gltf, expect: exit2, message: "assimp could not read the mesh",
-     assimp: error}
+  - {name: mesh_broken_gltf, kind: mesh, file: meshes/broken.gltf, expect: exit2, message: "not valid glTF JSON",
+     assimp: error, note: "refused by the glTF pre-check since issue 14 (assimp's own error before)"}
   - {name: mesh_directory, kind: mesh, generate: directory, file: cup.obj, expect: exit2, message: "not a regular file"}
   # Formats without our pre-check run in the isolated importer (symgrasp-import): what kills
   # assimp there is a refusal naming the file (issue 14).
@@ -109,8 +109,11 @@ cases:
   - {name: mesh_md5_bad_index, kind: mesh, file: meshes/md5_bad_index.md5mesh, expect: exit2,
      message: "the importer crashed", assimp: crash, note: "a triangle index of 2^32 - 1: SIGSEGV in assimp"}
   - {name: mesh_collada_huge_index, kind: mesh, file: meshes/collada_huge_index.dae, expect: exit2,
-     message: "the importer exceeded",
-     note: "a triangle index of 1e30: assimp allocates without bound (8.7 GB at 60 s); the helper's 2 GiB limit ends it"}
+     message: "index '1e30' is not a whole number below 3",
+     note: "a triangle index of 1e30: assimp allocates without bound (8.7 GB at 60 s); the Collada pre-check refuses it (and the helper's 2 GiB limit would end it)"}
+  - {name: mesh_collada_huge_stride, kind: mesh, file: meshes/collada_huge_stride.dae, expect: exit2,
+     message: "do not fit the array's 9 values",
+     note: "an accessor stride of 65536 over 9 values: assimp reads past the array (SIGSEGV or garbage, by heap layout); the pre-check refuses it"}
   - {name: mesh_gltf_buffer_outside_folder, kind: mesh, file: meshes/escape/escape.gltf, expect: exit2,
      message: "outside the mesh's folder", note: "a buffer uri climbing out of the mesh's folder: loaded before issue 14"}
 

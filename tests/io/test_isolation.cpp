@@ -146,3 +146,92 @@ TEST(IsolatedImport, TheAnswerRoundTripsAndMalformedAnswersAreRefused) {
   std::memcpy(bad_index.data() + bad_index.size() - 4, &nine, 4);
   EXPECT_THROW(io::decode_mesh(bad_index, "x"), InputError);
 }
+
+// The glTF / GLB / Collada pre-check: valid files pass, every announced count, offset, stride and
+// index that the bytes do not back is refused naming the element.
+namespace {
+
+std::string triangle_bin() {
+  const float v[9] = {0, 0, 0, 0.05f, 0, 0, 0, 0.05f, 0.05f};
+  const std::uint16_t idx[4] = {0, 1, 2, 0};
+  std::string bin(reinterpret_cast<const char*>(v), sizeof v);
+  bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  return bin;
+}
+
+std::string gltf_json(const std::string& buffer, const std::string& view1 = "{\"buffer\":0,\"byteOffset\":36,\"byteLength\":6}",
+                      int index_count = 3) {
+  return R"({"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"buffers":[)" +
+         buffer + R"(],"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},)" + view1 +
+         R"(],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},{"bufferView":1,"componentType":5123,"count":)" +
+         std::to_string(index_count) + R"(,"type":"SCALAR"}]})";
+}
+
+std::string check_message(const std::string& bytes, const std::string& ext, const fs::path& folder = fs::temp_directory_path()) {
+  try {
+    io::check_scene_file(bytes, ext, "f" + ext, folder, 1 << 20);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string glb_of(std::string json, const std::string& bin) {
+  while (json.size() % 4) json += ' ';
+  std::string out = "glTF";
+  auto u32 = [&](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(2);
+  u32(std::uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+  u32(std::uint32_t(json.size()));
+  out += "JSON" + json;
+  u32(std::uint32_t(bin.size()));
+  out += std::string("BIN\0", 4) + bin;
+  return out;
+}
+
+const char* kDaeHead = R"(<?xml version="1.0"?><COLLADA version="1.4.1"><library_geometries><geometry id="g"><mesh>)";
+std::string dae(const std::string& stride, const std::string& p, const std::string& count = "9") {
+  return std::string(kDaeHead) + R"(<source id="s"><float_array id="a" count=")" + count +
+         R"(">0 0 0 0.05 0 0 0 0.05 0.05</float_array><technique_common><accessor source="#a" count="3" stride=")" + stride +
+         R"("><param name="X"/><param name="Y"/><param name="Z"/></accessor></technique_common></source><vertices id="v"><input semantic="POSITION" source="#s"/></vertices><triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>)" +
+         p + "</p></triangles></mesh></geometry></library_geometries></COLLADA>";
+}
+
+}  // namespace
+
+TEST(SceneCheck, ValidGltfGlbAndColladaPass) {
+  const std::string bin = triangle_bin();
+  const fs::path d = scratch("scene_ok");
+  std::ofstream(d / "tri.bin", std::ios::binary) << bin;
+  EXPECT_EQ(check_message(gltf_json(R"({"uri":"tri.bin","byteLength":44})"), ".gltf", d), "");
+  EXPECT_EQ(check_message(gltf_json(R"({"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAzcxMPQAAAAAAAAAAAAAAAM3MTD3NzEw9AAABAAIAAAA=","byteLength":44})"), ".gltf"), "");
+  EXPECT_EQ(check_message(glb_of(gltf_json(R"({"byteLength":44})"), bin), ".glb"), "");
+  EXPECT_EQ(check_message(dae("3", "0 1 2"), ".dae"), "");
+}
+
+TEST(SceneCheck, CountsOffsetsStridesAndIndicesTheBytesDoNotBackAreRefused) {
+  const std::string bin = triangle_bin();
+  const std::string buffer = R"({"byteLength":44})";
+  // A view past its buffer, an accessor past its view, an index past the positions.
+  EXPECT_NE(check_message(glb_of(gltf_json(buffer, R"({"buffer":0,"byteOffset":36,"byteLength":600})"), bin), ".glb")
+                .find("bufferViews[1]: bytes 36..636 lie outside buffer 0"), std::string::npos);
+  EXPECT_NE(check_message(glb_of(gltf_json(buffer, R"({"buffer":0,"byteOffset":36,"byteLength":6})", 4), bin), ".glb")
+                .find("accessors[1]: 4 elements"), std::string::npos);
+  std::string bad_index = bin;
+  const std::uint16_t seven = 7;
+  std::memcpy(bad_index.data() + 38, &seven, 2);
+  EXPECT_NE(check_message(glb_of(gltf_json(buffer), bad_index), ".glb").find("index 1 of 3 is 7, but there are 3 positions"),
+            std::string::npos);
+  // A GLB whose header lies about its length; a buffer claiming more bytes than it has.
+  std::string glb = glb_of(gltf_json(buffer), bin);
+  glb[8] = char(glb[8] + 4);
+  EXPECT_NE(check_message(glb, ".glb").find("the GLB header says"), std::string::npos);
+  EXPECT_NE(check_message(glb_of(gltf_json(R"({"byteLength":4400})"), bin), ".glb").find("byteLength 4400 but 44 bytes present"),
+            std::string::npos);
+  // Collada: the stride that read past the array, the index that allocated without bound, a count that lies.
+  EXPECT_NE(check_message(dae("65536", "0 1 2"), ".dae").find("do not fit the array's 9 values"), std::string::npos);
+  EXPECT_NE(check_message(dae("3", "0 1e30 2"), ".dae").find("index '1e30' is not a whole number below 3"), std::string::npos);
+  EXPECT_NE(check_message(dae("3", "0 1 2", "900"), ".dae").find("count=\"900\" but 9 values"), std::string::npos);
+  EXPECT_NE(check_message(dae("3", "0 1"), ".dae").find("needs 3 indices"), std::string::npos);
+  EXPECT_NE(check_message("<COLLADA><unclosed>", ".dae").find("not valid XML"), std::string::npos);
+}
