@@ -4,6 +4,9 @@
 // wrong number. Isolation.* checks the reason for the mesh pre-check: Debian's assimp, on its own,
 // crashes or hangs on the files the manifest says it does, and the pre-check refuses each of them.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <chrono>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -226,13 +229,20 @@ struct BenchRun {
   int code;       // exit status; -1 when killed by a signal
   int signal;     // the signal, 0 when it exited
   std::string output;
+  double seconds = 0;           // wall time of the run
+  long peak_rss_kb = 0;         // largest resident set of any process waited for so far (bench, its helper)
 };
 
 // bench ARGS under a wall-clock limit: a hang shows as exit status 124.
 BenchRun bench(const std::string& args, const fs::path& log) {
   const std::string cmd = "timeout -k 5 240 " + std::string(SYMGRASP_BENCH_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const auto start = std::chrono::steady_clock::now();
   const int status = std::system(cmd.c_str());
-  BenchRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0, read(log)};
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rusage usage{};
+  ::getrusage(RUSAGE_CHILDREN, &usage);  // ru_maxrss: the largest of every descendant reaped so far
+  BenchRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, WIFSIGNALED(status) ? WTERMSIG(status) : 0, read(log),
+             seconds, usage.ru_maxrss};
   // timeout(1) reports a child killed by a signal as 128 + signal.
   if (r.code > 128 && r.code < 128 + 64 && r.code != 124) r.signal = r.code - 128;
   return r;
@@ -256,6 +266,12 @@ void expect_clean(const BenchRun& r) {
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "\n" << r.output;
   for (const char* s : {"AddressSanitizer", "LeakSanitizer", "runtime error:", "internal error"})
     EXPECT_FALSE(contains(r.output, s)) << s << "\n" << r.output;
+#if !defined(__SANITIZE_ADDRESS__)
+  // In the release build no input makes bench or its importer exceed 2 GB or 60 s (under ASan
+  // only the outcome and the message are checked: its shadow memory and speed differ).
+  EXPECT_LT(r.seconds, 60.0) << r.output;
+  EXPECT_LT(r.peak_rss_kb, 2L * 1024 * 1024) << "peak resident set " << r.peak_rss_kb << " kB\n" << r.output;
+#endif
 }
 
 std::string mesh_config(const Case& c, const fs::path& mesh) {
