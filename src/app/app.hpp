@@ -162,6 +162,9 @@ struct Experiment {
   /// Reads the experiment's config keys; called before objects load, so that every config error
   /// is reported before any work. Returns the work as a closure over what it read.
   std::function<std::function<void(ExperimentContext&)>(const io::ConfigSection&)> prepare;
+  /// Reads `objects` and loads their meshes before the work; false for an experiment that brings
+  /// its own (captures: the views of a folder).
+  bool uses_objects = true;
 };
 
 const std::vector<Experiment>& experiments();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "app/experiments.hpp"
@@ -28,7 +29,62 @@ struct SimulateSettings {
   perception::PerceptionOptions perception;
   std::vector<ClutterSpec> clutter;
   bool figures = true, clouds = true;
+  /// outputs.captures: a capture folder (captures/NAME_K.pcd in the camera frame, NAME_K.txt,
+  /// truth.yaml, meshes/NAME.obj) like a real sensor's capture set.
+  bool captures = false;
+  double cut_bottom = 0.0;    ///< m removed above the perceived table, as a segmenter does
+  double capture_voxel = 0.0; ///< m, voxel grid of the capture clouds (0: none)
 };
+
+/// NAME_K's K: location index × trials + trial (unique per object in one run).
+int capture_index(const ExperimentContext& ctx, const TrialSpec& t) {
+  const auto it = std::find(ctx.locations.begin(), ctx.locations.end(), t.location);
+  return int(it - ctx.locations.begin()) * ctx.trials + t.trial;
+}
+
+/// The object's view as a real capture set stores it: camera frame, the lowest `cut_bottom` above
+/// the table removed, a voxel grid, the table plane with its normal away from the sensor.
+void write_capture(ExperimentContext& ctx, const SimulateSettings& s, const TrialSpec& t, const View& view) {
+  const Pose camera_T_world = s.camera.world_T_camera.inverse();
+  std::vector<Vec3> kept;
+  for (const Vec3& p : view.cloud.points)
+    if (view.table.signed_distance(p) >= s.cut_bottom) kept.push_back(p);
+  Cloud out;
+  for (const Vec3& p : perception::voxel_downsample(kept, s.capture_voxel)) out.points.push_back(camera_T_world * p);
+  const std::string stem = fmt::format("{}_{}", ctx.objects[t.object].spec.file_stem(), capture_index(ctx, t));
+  io::write_cloud_pcd(out, ctx.out_dir() / "captures" / (stem + ".pcd"));
+  // n_w·x_w + d = 0 with x_w = R x_c + t: (Rᵀ n_w)·x_c + (n_w·t + d) = 0; stored facing away, as real sets do.
+  const Vec3 n = camera_T_world.linear() * view.table.normal;
+  const double d = view.table.offset + view.table.normal.dot(s.camera.world_T_camera.translation());
+  write_file_atomic((ctx.out_dir() / "captures" / (stem + ".txt")).string(),
+                    fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", -n.x(), -n.y(), -n.z(), -d));
+}
+
+/// truth.yaml (one entry per view: NAME_K) and meshes/NAME.obj of a capture folder.
+void write_capture_truth(ExperimentContext& ctx, const SimulateSettings& s) {
+  const fs::path folder = ctx.out_dir() / "captures";
+  const Pose camera_T_world = s.camera.world_T_camera.inverse();
+  std::string yaml = "# Ground truth of the simulated views: the mesh in its object frame (metres) and its pose in the\n"
+                     "# view's frame (the camera frame), row by row.\n";
+  for (const auto& r : ctx.records) {
+    if (r.status != "ok") continue;
+    for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+      if (ctx.objects[o].spec.full_name() != r.text("object")) continue;
+      const TrialSpec t{o, r.text("location"), int(r.number("trial")), ""};
+      const TableLocation loc = table_location(t.location);
+      Pose world_T_object = Pose::Identity();
+      world_T_object.translation() = Vec3(loc.xy.x(), loc.xy.y(), 0.0);
+      world_T_object.linear() = Eigen::AngleAxisd(loc.yaw, Vec3::UnitZ()).toRotationMatrix();
+      const Eigen::Matrix4d m = (camera_T_world * world_T_object).matrix();
+      const std::string name = ctx.objects[o].spec.file_stem();
+      yaml += fmt::format("{}_{}:\n  mesh: meshes/{}.obj\n  world_T_object: [", name, capture_index(ctx, t), name);
+      for (int i = 0; i < 16; ++i) yaml += fmt::format("{}{:.17g}", i ? ", " : "", m(i / 4, i % 4));
+      yaml += "]\n";
+      if (!fs::exists(folder / "meshes" / (name + ".obj"))) io::write_obj(ctx.objects[o].mesh.mesh, folder / "meshes" / (name + ".obj"));
+    }
+  }
+  write_file_atomic((folder / "truth.yaml").string(), yaml);
+}
 
 TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, const std::vector<LoadedObject>& clutter,
                          const TrialSpec& t) {
@@ -99,6 +155,7 @@ TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, cons
     return r;
   }
   if (s.clouds) io::write_cloud_ply(view->cloud, ctx.out_dir() / "clouds" / (stem + ".ply"));
+  if (s.captures) write_capture(ctx, s, t, *view);
   return r;
 }
 
@@ -166,6 +223,13 @@ std::function<void(ExperimentContext&)> prepare_simulate(const io::ConfigSection
   const io::ConfigSection out = config.section("outputs", "which files each trial writes");
   s.figures = out.boolean("figures", true, "depth PNGs (16-bit millimetres and a colour map) per trial");
   s.clouds = out.boolean("clouds", true, "the object's cloud with normals as PLY per trial");
+  s.captures = out.boolean("captures", false, "a capture folder like a real sensor's (captures/NAME_K.pcd in the "
+                           "camera frame, NAME_K.txt, truth.yaml, meshes/) for the captures experiment; kinect view");
+  const io::ConfigSection cap = config.section("captures", "the capture folder simulate writes (outputs.captures)");
+  s.cut_bottom = cap.number("cut_bottom_mm", 0.0, "remove the object's points this close to the perceived table, mm "
+                            "(real segmented captures: 10)", 0.0, 100.0) * 1e-3;
+  s.capture_voxel = cap.number("voxel", 0.0, "voxel grid of the capture clouds, m (real captures: about 0.0025)", 0.0, 0.05);
+  if (s.captures && s.view != "kinect") out.fail("captures", "needs view: kinect");
   return [s](ExperimentContext& ctx) {
     const std::vector<LoadedObject> clutter = load_clutter(s.clutter, *ctx.resolver, ctx.out_dir() / "meshes");
     ctx.run_trials(ctx.all_trials(), [&](const TrialSpec& t) {
@@ -186,6 +250,7 @@ std::function<void(ExperimentContext&)> prepare_simulate(const io::ConfigSection
                               std::to_string(int(r.number("trial")));
       ctx.summaries.push_back({key, "object_points", "value", r.number("object_points"), 1});
     }
+    if (s.captures) write_capture_truth(ctx, s);
     ctx.write_output("simulate.csv", results::to_csv(ctx.records, kColumns));
     ctx.write_output("simulate.md", markdown(ctx, s));
   };

@@ -10,5 +10,6 @@ Experiment simulate_experiment();
 Experiment table1_experiment();
 Experiment accuracy_experiment();
 Experiment table2_experiment();
+Experiment captures_experiment();
 
 }  // namespace symgrasp::app

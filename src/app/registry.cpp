@@ -5,7 +5,7 @@ namespace symgrasp::app {
 
 const std::vector<Experiment>& experiments() {
   static const std::vector<Experiment> all = {dataset_experiment(), simulate_experiment(), table1_experiment(), accuracy_experiment(),
-                                                table2_experiment()};
+                                                table2_experiment(), captures_experiment()};
   return all;
 }
 

@@ -178,7 +178,8 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     }
     auto work = experiment.prepare(config);
     auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
-    std::vector<io::ObjectSpec> specs = resolve_objects(config, *resolver);
+    std::vector<io::ObjectSpec> specs;
+    if (experiment.uses_objects) specs = resolve_objects(config, *resolver);
     config.check_no_unknown_keys();
     // Output files are named by safe_file_stem(name): two objects must not share one.
     std::map<std::string, std::string> stems;

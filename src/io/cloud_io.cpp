@@ -446,6 +446,14 @@ void write_cloud_ply(const Cloud& cloud, const fs::path& path, PlyPrecision prec
   write_file_atomic(path.string(), out);
 }
 
+void write_cloud_pcd(const Cloud& cloud, const fs::path& path) {
+  std::string out = fmt::format("# .PCD v0.7 - Point Cloud Data file format (symgrasp capture, metres)\nVERSION 0.7\n"
+                                "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {}\nHEIGHT 1\n"
+                                "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS {}\nDATA ascii\n", cloud.size(), cloud.size());
+  for (const Vec3& p : cloud.points) out += fmt::format("{:.9g} {:.9g} {:.9g}\n", p.x(), p.y(), p.z());
+  write_file_atomic(path.string(), out);
+}
+
 void write_mesh_ply(const Mesh& mesh, const fs::path& path) {
   std::string out = fmt::format("ply\nformat binary_little_endian 1.0\ncomment symgrasp mesh, metres\n"
                                 "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n"

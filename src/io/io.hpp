@@ -191,6 +191,9 @@ enum class PlyPrecision { kFloat, kDouble };
 /// Binary little-endian PLY: x y z, and nx ny nz when the cloud has normals, as float (default)
 /// or double (read back bit for bit by read_cloud).
 void write_cloud_ply(const Cloud& cloud, const fs::path& path, PlyPrecision precision = PlyPrecision::kFloat);
+/// ASCII PCD v0.7 (FIELDS x y z, VIEWPOINT 0 0 0 1 0 0 0): the layout of real Kinect capture sets,
+/// the points in the sensor's frame; 9 significant digits (float precision).
+void write_cloud_pcd(const Cloud& cloud, const fs::path& path);
 /// Binary little-endian PLY mesh: float x y z vertices, uchar-counted int triangle lists.
 void write_mesh_ply(const Mesh& mesh, const fs::path& path);
 /// A density grid as a greyscale PNG, dark = dense (as the paper's Fig. 4), each cell

@@ -72,6 +72,13 @@ std::string csv_without(const std::string& csv, const std::string& column) {
   return out.str();
 }
 
+// "ARGS --table=A,B,C,D" with the plane's numbers written to the last bit.
+std::string fmt_table(const std::string& args, double a, double b, double c, double d) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, " --table=%.17g,%.17g,%.17g,%.17g", a, b, c, d);
+  return args + buffer;
+}
+
 }  // namespace
 
 TEST(Cli, VersionAndHelpOnEveryVerb) {
@@ -688,4 +695,61 @@ TEST(Cli, AFullDiskIsExit2WithTheReasonAndResumeCompletes) {
   const BenchRun r = bench("run --config benchmarks/ci-table1.yaml --report on --resume --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "results.json"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Capture folders: simulate writes one like a real sensor's; captures completes every view as
+// bench complete completes the same file.
+TEST(Cli, CapturesCompletesASimulatedCaptureSetAsBenchCompleteDoes) {
+  const fs::path d = scratch("captures");
+  const fs::path mk = write(d / "mk.yaml", "experiment: simulate\nobjects: [soda_can, raisins_box]\n"
+                                           "camera: {position: [-0.30, 0, 0.80], look_at: [0.40, 0, 0]}\n"
+                                           "locations: [C3, D2]\noutputs: {figures: false, clouds: false, captures: true}\n"
+                                           "captures: {cut_bottom_mm: 10, voxel: 0.0025}\n");
+  ASSERT_EQ(bench("run --config " + mk.string() + " --report off --out " + (d / "mk").string()).code, 0);
+  const fs::path folder = d / "mk" / "captures";
+  for (const char* f : {"soda_can_0.pcd", "soda_can_0.txt", "raisins_box_1.pcd", "truth.yaml", "meshes/soda_can.obj"})
+    EXPECT_TRUE(fs::exists(folder / f)) << f;
+  // A view without its plane, and one whose plane file is not numbers.
+  fs::copy_file(folder / "soda_can_1.pcd", folder / "orphan_0.pcd");
+  fs::copy_file(folder / "soda_can_1.pcd", folder / "garbled_0.pcd");
+  write(folder / "garbled_0.txt", "0 0 one 0\n");
+  const fs::path cap = write(d / "cap.yaml", "experiment: captures\ncaptures:\n  folder: " + folder.string() +
+                                                 "\n  methods: [superquadric+symmetry, extrusion]\n");
+  const BenchRun r = bench("run --config " + cap.string() + " --report off --out " + (d / "cap").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Json doc = Json::parse_file(d / "cap" / "results.json");
+  const auto& records = doc.find("records")->as_array();
+  EXPECT_EQ(records.size(), 6u * 2u);  // 4 simulated views + 2 added, 2 methods
+  int compared = 0;
+  for (const Json& rec : records) {
+    const std::string object = rec.find("object")->as_string();
+    if (object == "captures/orphan") {
+      EXPECT_EQ(rec.find("status")->as_string(), "failed");
+      EXPECT_NE(rec.find("reason")->as_string().find("no table plane"), std::string::npos);
+      continue;
+    }
+    if (object == "captures/garbled") {
+      EXPECT_EQ(rec.find("status")->as_string(), "failed");
+      EXPECT_NE(rec.find("reason")->as_string().find("garbled_0.txt"), std::string::npos);
+      continue;
+    }
+    ASSERT_NE(rec.find("status")->as_string(), "failed") << rec.find("reason")->as_string();
+    EXPECT_TRUE(rec.find("table_flipped")->as_bool());  // stored facing away, as real capture sets do
+    EXPECT_TRUE(rec.find("accuracy_mm")->is_number());   // truth.yaml was used
+    if (object != "captures/soda_can" || rec.find("view")->as_number() != 0) continue;
+    // bench complete on the same file, with the plane turned toward the sensor by hand.
+    std::istringstream plane(read(folder / "soda_can_0.txt"));
+    double a, b, c, dd;
+    plane >> a >> b >> c >> dd;
+    const std::string method = rec.find("method")->as_string();
+    const fs::path out = d / ("complete_" + method);
+    const BenchRun one = bench(fmt_table("complete --cloud " + (folder / "soda_can_0.pcd").string() + " --method " + method, -a, -b, -c, -dd) +
+                               " --out " + out.string());
+    ASSERT_EQ(one.code, 0) << one.output;
+    EXPECT_EQ(Json::parse_file(out / "parameters.json").find("digest")->as_string(), rec.find("digest")->as_string()) << method;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2);
+  EXPECT_TRUE(fs::exists(d / "cap" / "captures.md"));
 }

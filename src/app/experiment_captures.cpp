@@ -1,0 +1,423 @@
+// Experiment `captures`: segmented views from elsewhere — a real sensor's capture set, or the
+// folders `simulate` writes with outputs.captures — completed by the pipeline exactly as
+// `bench complete` completes each file. Measured the way a user with their own sensor can:
+// sizes and their spread across views, what lies below the table, how much taller than what was
+// seen, how well the completion covers the observation; with truth.yaml also accuracy and
+// completeness. Layout (docs/CONFIG.md "Experiment captures"): NAME_K.pcd | NAME_K.ply, NAME_K.txt
+// (the table plane `a b c d`), optional sizes.yaml and truth.yaml.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "app/experiments.hpp"
+#include "eval/eval.hpp"
+#include "pipeline/pipeline.hpp"
+
+namespace symgrasp::app {
+namespace {
+
+using results::TrialRecord;
+
+const std::vector<std::string> kColumns{
+    "object", "view", "method", "kind", "points", "table", "table_flipped", "size_1_mm", "size_2_mm", "size_3_mm",
+    "size_error_max", "below_table_mm", "observed_height_mm", "completed_height_mm", "height_ratio", "fit_to_observed_mm",
+    "accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm", "completion_ms", "digest"};
+
+struct CaptureView {
+  std::string object;
+  int index = 0;
+  fs::path cloud, plane;  // plane: "" when the view has no NAME_K.txt
+};
+
+struct Truth {
+  Mesh mesh;  // in the cloud's frame (world_T_object applied)
+};
+
+struct CapturesSettings {
+  fs::path folder;
+  double metres_per_unit = 1.0;
+  Vec3 viewpoint = Vec3::Zero();
+  Vec3 up = -Vec3::UnitY();
+  std::string table_mode = "plane";
+  std::vector<std::string> methods;
+  pipeline::CompletionSpec completion;
+  int normal_neighbours = 20;
+  std::vector<CaptureView> views;
+  std::vector<std::string> objects;           // sorted names
+  std::map<std::string, Vec3> sizes;          // metres, sorted descending
+  std::map<std::string, Truth> truth;
+  std::size_t eval_samples = 20000;
+};
+
+/// The views of a capture folder, by (object, index).
+std::vector<CaptureView> list_views(const fs::path& folder, const io::ConfigSection& where) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) where.fail("folder", "'" + folder.string() + "' is not a folder");
+  static const std::regex name(R"(^(.+)_([0-9]{1,6})\.(pcd|ply)$)");
+  std::vector<CaptureView> views;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (!e.is_regular_file(ec)) continue;
+    std::smatch m;
+    const std::string file = e.path().filename().string();
+    if (!std::regex_match(file, m, name)) continue;
+    CaptureView v;
+    v.object = m[1];
+    v.index = std::stoi(m[2]);
+    v.cloud = e.path();
+    const fs::path plane = folder / fmt::format("{}_{}.txt", v.object, m[2].str());
+    if (fs::is_regular_file(plane, ec)) v.plane = plane;
+    views.push_back(v);
+  }
+  std::sort(views.begin(), views.end(), [](const CaptureView& a, const CaptureView& b) {
+    return std::tie(a.object, a.index, a.cloud) < std::tie(b.object, b.index, b.cloud);
+  });
+  if (views.empty()) where.fail("folder", "'" + folder.string() + "' holds no NAME_K.pcd or NAME_K.ply views");
+  return views;
+}
+
+/// One line "a b c d" of finite numbers.
+Eigen::Vector4d read_plane(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<double> v;
+  std::string token;
+  while (in >> token && v.size() <= 4) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != token.size() || !std::isfinite(x))
+      throw InputError(fmt::format("{}: '{}' is not a finite number (expected one line 'a b c d')", path.string(), token));
+    v.push_back(x);
+  }
+  if (v.size() != 4) throw InputError(path.string() + ": expected one line 'a b c d' (four numbers)");
+  return Eigen::Vector4d(v[0], v[1], v[2], v[3]);
+}
+
+/// 4 x 4 from a YAML list of 16 numbers (row by row) or of four rows.
+Pose pose_of(const io::ConfigSection& s, const std::string& key) {
+  std::vector<double> m;
+  const auto rows = s.list(key, "4 x 4 world_T_object, row by row");
+  for (const auto& r : rows) {
+    double x = std::nan("");
+    try {
+      if (r.scalar()) x = std::stod(*r.scalar());
+    } catch (const std::exception&) {
+    }
+    if (!std::isfinite(x)) s.fail(key, "expected 16 finite numbers (the 4 x 4 matrix row by row)");
+    m.push_back(x);
+  }
+  if (m.size() != 16) s.fail(key, "expected 16 numbers (the 4 x 4 matrix row by row)");
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = m[std::size_t(i)];
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  if (!M.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
+    s.fail(key, "is not a rigid transform");
+  Pose T = Pose::Identity();
+  T.linear() = R;
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Measures of a completion a user can take without the truth.
+
+/// Convex hull of 2-D points (Andrew's monotone chain), counter-clockwise.
+std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Vec2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// The sorted extents of the minimum-area rectangle around the points' footprint on the table
+/// (rotating calipers over the hull's edges) and their height along the table normal, metres.
+Vec3 footprint_size(const std::vector<Vec3>& points, const Plane& table) {
+  const Vec3 n = table.normal.normalized();
+  const Vec3 a = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+  const Vec3 b = n.cross(a);
+  std::vector<Vec2> flat;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& p : points) {
+    flat.emplace_back(p.dot(a), p.dot(b));
+    const double h = table.signed_distance(p);
+    lo = std::min(lo, h), hi = std::max(hi, h);
+  }
+  const std::vector<Vec2> hull = convex_hull(flat);
+  double best_area = std::numeric_limits<double>::infinity();
+  Vec2 best(0, 0);
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 e = (hull[(i + 1) % hull.size()] - hull[i]).normalized();
+    const Vec2 f(-e.y(), e.x());
+    double e0 = std::numeric_limits<double>::infinity(), e1 = -e0, f0 = e0, f1 = -e0;
+    for (const Vec2& q : hull) e0 = std::min(e0, q.dot(e)), e1 = std::max(e1, q.dot(e)), f0 = std::min(f0, q.dot(f)), f1 = std::max(f1, q.dot(f));
+    const double area = (e1 - e0) * (f1 - f0);
+    if (area < best_area) best_area = area, best = Vec2(e1 - e0, f1 - f0);
+  }
+  std::array<double, 3> s{best.x(), best.y(), hi - lo};
+  std::sort(s.begin(), s.end(), std::greater<>());
+  return Vec3(s[0], s[1], s[2]);
+}
+
+TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v, const std::string& method) {
+  TrialRecord r;
+  r.set("view", v.index);
+  r.set("method", method);
+  Cloud cloud;
+  std::optional<Plane> table;
+  try {
+    io::CloudUnits units;
+    units.metres_per_unit = s.metres_per_unit;
+    cloud = io::read_cloud(v.cloud, nullptr, units);
+    if (!v.plane.empty()) {
+      Eigen::Vector4d abcd = read_plane(v.plane);
+      abcd[3] *= s.metres_per_unit;
+      // The stored sign is arbitrary (real capture sets store it facing away): turned toward the sensor.
+      const bool flip = abcd.head<3>().dot(s.viewpoint) + abcd[3] < 0;
+      if (flip) abcd = -abcd;
+      table = pipeline::checked_table(abcd, s.viewpoint, v.plane.string());
+      r.set("table", "file");
+      r.set("table_flipped", flip);
+    } else if (s.table_mode == "lowest-point") {
+      const Vec3 up = s.up.normalized();
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const Vec3& p : cloud.points) lowest = std::min(lowest, up.dot(p));
+      table = Plane{up, -lowest};
+      r.set("table", "lowest-point");
+    } else {
+      r.status = "failed";
+      r.reason = "no table plane (" + fmt::format("{}_{}.txt", v.object, v.index) + " is missing; captures.table: lowest-point guesses one)";
+      return r;
+    }
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.reason = e.what();
+    return r;
+  }
+  const View view = pipeline::observe_cloud(cloud, s.viewpoint, table, table->normal, s.normal_neighbours);
+  pipeline::CompletionSpec spec = s.completion;
+  pipeline::StringToMethod(method, &spec.method);
+  const pipeline::Completion c = pipeline::complete(view, table, spec);
+  r.set("points", cloud.size());
+  r.set("kind", pipeline::KindToString(c.kind));
+  r.set("digest", c.digest);
+  r.set("completion_ms", c.times.total_ms);
+  r.status = pipeline::StatusToString(c.status);
+  r.reason = c.reason;
+  if (!c.completed_shape() || method == "visible-only") return r;
+  const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
+  const Vec3 size = footprint_size(shape, *table);
+  r.set("size_1_mm", size[0] * 1e3);
+  r.set("size_2_mm", size[1] * 1e3);
+  r.set("size_3_mm", size[2] * 1e3);
+  if (const auto it = s.sizes.find(v.object); it != s.sizes.end()) {
+    double worst = 0;
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(size[k] / it->second[k] - 1.0));
+    r.set("size_error_max", worst);
+  }
+  r.set("below_table_mm", c.below_table * 1e3);
+  double observed = 0, completed_top = -std::numeric_limits<double>::infinity(), completed_bottom = -completed_top;
+  for (const Vec3& p : cloud.points) observed = std::max(observed, table->signed_distance(p));
+  for (const Vec3& p : shape) completed_top = std::max(completed_top, table->signed_distance(p)),
+                              completed_bottom = std::min(completed_bottom, table->signed_distance(p));
+  r.set("observed_height_mm", observed * 1e3);  // from the table: includes what a segmenter cut away
+  r.set("completed_height_mm", (completed_top - completed_bottom) * 1e3);
+  if (observed > 0) r.set("height_ratio", (completed_top - completed_bottom) / observed);
+  if (!c.mesh.empty()) {
+    const eval::MeshDistance d(c.mesh);
+    double sum = 0;
+    for (const double x : d.distances(cloud.points)) sum += x;
+    r.set("fit_to_observed_mm", sum / double(cloud.size()) * 1e3);
+  }
+  // A view's own truth (NAME_K, as simulate writes it) or the object's (NAME).
+  auto it = s.truth.find(fmt::format("{}_{}", v.object, v.index));
+  if (it == s.truth.end()) it = s.truth.find(v.object);
+  if (it != s.truth.end()) {
+    RandomStream rng(StreamKey{ctx.seed(), "captures", v.object, "-", v.index, "eval"});
+    eval::SurfaceMetricsOptions eo;
+    eo.ground_truth_samples = s.eval_samples;
+    const eval::SurfaceMetrics m = c.mesh.empty() ? eval::compare_to_mesh(c.completed.points, it->second.mesh, rng, eo)
+                                                  : eval::compare_meshes(c.mesh, it->second.mesh, rng, eo);
+    r.set("accuracy_mm", m.accuracy.mean * 1e3);
+    r.set("completeness_mm", m.completeness.mean * 1e3);
+    r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
+    r.set("fscore_5mm", m.fscore_at(0.005));
+  }
+  return r;
+}
+
+std::string markdown(ExperimentContext& ctx, const CapturesSettings& s) {
+  using results::format_number;
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& object : s.objects)
+    for (const auto& method : s.methods) {
+      std::vector<TrialRecord> subset;
+      for (const auto& r : ctx.records)
+        if (r.text("object") == "captures/" + object && r.text("method") == method) subset.push_back(r);
+      int ok = 0, suspect = 0, failed = 0, below = 0;
+      for (const auto& r : subset) {
+        ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
+        below += r.status != "failed" && r.number("below_table_mm") > 5.0;
+      }
+      std::string sizes, cv_text;
+      double cv_max = std::nan("");
+      for (int k = 1; k <= 3; ++k) {
+        std::vector<double> v;
+        for (const auto& r : subset) {
+          const double x = r.number(fmt::format("size_{}_mm", k));
+          if (r.status != "failed" && std::isfinite(x)) v.push_back(x);
+        }
+        if (v.empty()) continue;
+        double mean = 0, var = 0;
+        for (double x : v) mean += x;
+        mean /= double(v.size());
+        for (double x : v) var += (x - mean) * (x - mean);
+        const double sd = v.size() > 1 ? std::sqrt(var / double(v.size() - 1)) : 0.0;
+        sizes += fmt::format("{}{:.0f} ± {:.0f}", sizes.empty() ? "" : " × ", mean, sd);
+        if (mean > 0) cv_max = std::isnan(cv_max) ? sd / mean : std::max(cv_max, sd / mean);
+      }
+      auto mean_of = [&](const char* c) { return results::summarize(subset, "", c, "mean", results::SummaryRows::kCompleted).value; };
+      rows.push_back({object, method, fmt::format("{}/{}/{}", ok, suspect, failed), sizes.empty() ? "–" : sizes,
+                      format_number(cv_max, 3), format_number(mean_of("size_error_max"), 3), std::to_string(below),
+                      format_number(mean_of("height_ratio"), 2), format_number(mean_of("fit_to_observed_mm"), 2),
+                      format_number(results::summarize(subset, "", "completion_ms", "median", results::SummaryRows::kCompleted).value, 1),
+                      format_number(mean_of("accuracy_mm"), 2), format_number(mean_of("completeness_mm"), 2),
+                      format_number(mean_of("fscore_5mm"), 3)});
+    }
+  const std::vector<std::string> header{"object", "method", "views ok/suspect/failed", "size (mm, mean ± std)", "CV max",
+                                        "|size/true − 1| max", "> 5 mm below table", "height ratio",
+                                        "fit to observed (mm)", "time (ms)", "accuracy (mm)", "completeness (mm)", "F@5mm"};
+  ctx.add_table("Captures", "Per object and method, over its views (captures.md).", header, rows);
+  return fmt::format("# Captures ({})\n\nEvery view of `{}` completed by each method as `bench complete` completes it "
+                     "(the stored table plane turned toward the sensor). Size: the sorted extents of the completion's "
+                     "minimum-area footprint rectangle on the table and its height along the normal, mean ± std over the "
+                     "views; CV max: the largest std/mean of the three; |size/true − 1| from sizes.yaml; height ratio: "
+                     "completed height ÷ the observed top's height above the table; fit to observed: mean distance of the "
+                     "observed points to the completion's mesh; accuracy and completeness from truth.yaml. Means over "
+                     "ok and suspect views.\n\n",
+                     ctx.name(), s.folder.string()) +
+         results::markdown_table(header, rows);
+}
+
+std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection& config) {
+  CapturesSettings s;
+  const io::ConfigSection c = config.section("captures", "a folder of segmented views with their table planes");
+  s.folder = c.file_path("folder", "", "folder of NAME_K.pcd / NAME_K.ply views with NAME_K.txt table planes (required)");
+  if (s.folder.empty()) c.fail("folder", "is required: the capture folder");
+  const std::string units = c.string("units", "m", "units of the clouds and planes: m, cm or mm", {"m", "cm", "mm"});
+  s.metres_per_unit = io::metres_per_unit(io::parse_length_unit(units));
+  const std::vector<double> vp = c.numbers("viewpoint", {0, 0, 0}, "sensor position in the clouds' frame (Kinect clouds: the origin)");
+  if (vp.size() != 3) c.fail("viewpoint", "expected [x, y, z]");
+  s.viewpoint = Vec3(vp[0], vp[1], vp[2]) * s.metres_per_unit;
+  s.table_mode = c.string("table", "plane", "plane: each view's NAME_K.txt (a view without one is a failed row); "
+                          "lowest-point: guess the plane through the lowest point along `up` where the file is missing",
+                          {"plane", "lowest-point"});
+  const std::vector<double> up = c.numbers("up", {0, -1, 0}, "up direction for table: lowest-point (camera frame: -y)");
+  if (up.size() != 3 || Vec3(up[0], up[1], up[2]).norm() < 1e-9) c.fail("up", "expected a non-zero [x, y, z]");
+  s.up = Vec3(up[0], up[1], up[2]);
+  s.methods = c.strings("methods", {"superquadric+symmetry", "superquadric", "extrusion"},
+                        "completion methods: " + pipeline::method_names());
+  for (const auto& m : s.methods) {
+    pipeline::Method parsed;
+    if (!pipeline::StringToMethod(m, &parsed)) c.fail("methods", "'" + m + "' is not one of " + pipeline::method_names());
+  }
+  s.eval_samples = std::size_t(c.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
+  s.completion = pipeline::read_completion_spec(config);
+  const io::ConfigSection p = config.section("perception", "normal estimation of the views");
+  s.normal_neighbours = int(p.integer("normal_neighbours", 20, "k nearest neighbours for normals", 3, 1000));
+  s.views = list_views(s.folder, c);
+  for (const auto& v : s.views)
+    if (s.objects.empty() || s.objects.back() != v.object) s.objects.push_back(v.object);
+  std::error_code ec;
+  if (fs::is_regular_file(s.folder / "sizes.yaml", ec)) {
+    const io::ConfigSection sizes = io::ConfigSection::load_file(s.folder / "sizes.yaml");
+    for (const auto& name : sizes.keys()) {
+      std::vector<double> d = sizes.numbers(name, {}, "sorted extents, mm");
+      if (d.size() != 3 || !(d[0] > 0 && d[1] > 0 && d[2] > 0)) sizes.fail(name, "expected [d1, d2, d3] in mm, each > 0");
+      std::sort(d.begin(), d.end(), std::greater<>());
+      s.sizes[name] = Vec3(d[0], d[1], d[2]) * 1e-3;
+    }
+    sizes.check_no_unknown_keys();
+  }
+  if (fs::is_regular_file(s.folder / "truth.yaml", ec)) {
+    const io::ConfigSection truth = io::ConfigSection::load_file(s.folder / "truth.yaml");
+    for (const auto& name : truth.keys()) {
+      const io::ConfigSection t = truth.section(name, "the object's truth");
+      const fs::path mesh = t.file_path("mesh", "", "the object's mesh (metres, object frame)");
+      io::MeshImportOptions import;
+      import.units = io::LengthUnit::kMetre;
+      import.up = "z";
+      Truth entry;
+      entry.mesh = transformed(io::load_mesh(mesh, import).mesh, pose_of(t, "world_T_object"));
+      s.truth[name] = std::move(entry);
+    }
+    truth.check_no_unknown_keys();
+  }
+  return [s](ExperimentContext& ctx) {
+    ctx.objects.clear();
+    for (const auto& name : s.objects) {
+      LoadedObject o;
+      o.spec.dataset = "captures";
+      o.spec.name = name;
+      ctx.objects.push_back(std::move(o));
+    }
+    std::vector<TrialSpec> trials;
+    std::map<std::pair<std::string, int>, const CaptureView*> by_key;
+    for (const auto& v : s.views) {
+      const std::size_t object = std::size_t(std::find(s.objects.begin(), s.objects.end(), v.object) - s.objects.begin());
+      by_key[{v.object, v.index}] = &v;
+      for (const auto& m : s.methods) trials.push_back(TrialSpec{object, "-", v.index, m});
+    }
+    ctx.run_trials(trials, [&](const TrialSpec& t) {
+      return capture_trial(ctx, s, *by_key.at({s.objects[t.object], t.trial}), t.variant);
+    });
+    for (const auto& method : s.methods) {
+      std::vector<TrialRecord> subset;
+      for (const auto& r : ctx.records)
+        if (r.text("method") == method) subset.push_back(r);
+      for (const char* metric : {"size_error_max", "height_ratio", "fit_to_observed_mm", "accuracy_mm", "completeness_mm", "fscore_5mm"}) {
+        auto e = results::summarize(subset, method, metric, "mean");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+      std::size_t suspect = 0, failed = 0;
+      for (const auto& r : subset) suspect += r.status == "suspect", failed += r.status == "failed";
+      ctx.summaries.push_back({method, "suspect_trials", "value", double(suspect), subset.size()});
+      ctx.summaries.push_back({method, "failed_trials", "value", double(failed), subset.size()});
+    }
+    ctx.write_output("captures.csv", results::to_csv(ctx.records, kColumns));
+    ctx.write_output("captures.md", markdown(ctx, s));
+  };
+}
+
+}  // namespace
+
+Experiment captures_experiment() {
+  Experiment e{"captures", "segmented views from a capture folder (a real sensor's, or simulate's outputs.captures), "
+               "completed as bench complete completes them: sizes across views, the table, fit; truth where known",
+               false, prepare_captures};
+  e.uses_objects = false;
+  return e;
+}
+
+}  // namespace symgrasp::app
