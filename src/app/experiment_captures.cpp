@@ -129,57 +129,6 @@ Pose pose_of(const io::ConfigSection& s, const std::string& key) {
 // ---------------------------------------------------------------------------------------------
 // Measures of a completion a user can take without the truth.
 
-/// Convex hull of 2-D points (Andrew's monotone chain), counter-clockwise.
-std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Vec2> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-/// The sorted extents of the minimum-area rectangle around the points' footprint on the table
-/// (rotating calipers over the hull's edges) and their height along the table normal, metres.
-Vec3 footprint_size(const std::vector<Vec3>& points, const Plane& table) {
-  const Vec3 n = table.normal.normalized();
-  const Vec3 a = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
-  const Vec3 b = n.cross(a);
-  std::vector<Vec2> flat;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const Vec3& p : points) {
-    flat.emplace_back(p.dot(a), p.dot(b));
-    const double h = table.signed_distance(p);
-    lo = std::min(lo, h), hi = std::max(hi, h);
-  }
-  const std::vector<Vec2> hull = convex_hull(flat);
-  double best_area = std::numeric_limits<double>::infinity();
-  Vec2 best(0, 0);
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Vec2 e = (hull[(i + 1) % hull.size()] - hull[i]).normalized();
-    const Vec2 f(-e.y(), e.x());
-    double e0 = std::numeric_limits<double>::infinity(), e1 = -e0, f0 = e0, f1 = -e0;
-    for (const Vec2& q : hull) e0 = std::min(e0, q.dot(e)), e1 = std::max(e1, q.dot(e)), f0 = std::min(f0, q.dot(f)), f1 = std::max(f1, q.dot(f));
-    const double area = (e1 - e0) * (f1 - f0);
-    if (area < best_area) best_area = area, best = Vec2(e1 - e0, f1 - f0);
-  }
-  std::array<double, 3> s{best.x(), best.y(), hi - lo};
-  std::sort(s.begin(), s.end(), std::greater<>());
-  return Vec3(s[0], s[1], s[2]);
-}
-
 TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v, const std::string& method) {
   TrialRecord r;
   r.set("view", v.index);
@@ -227,7 +176,7 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
   r.reason = c.reason;
   if (!c.completed_shape() || method == "visible-only") return r;
   const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
-  const Vec3 size = footprint_size(shape, *table);
+  const Vec3 size = pipeline::footprint_size(shape, *table);
   r.set("size_1_mm", size[0] * 1e3);
   r.set("size_2_mm", size[1] * 1e3);
   r.set("size_3_mm", size[2] * 1e3);

@@ -10,6 +10,7 @@
 #include "app/experiments.hpp"
 #include "app/sim_config.hpp"
 #include "eval/eval.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
 namespace {
@@ -84,6 +85,13 @@ void write_capture_truth(ExperimentContext& ctx, const SimulateSettings& s) {
     }
   }
   write_file_atomic((folder / "truth.yaml").string(), yaml);
+  // sizes.yaml: each object's true size measured as the captures experiment measures completions.
+  std::string sizes = "# True sizes (mm): the sorted extents of the footprint's minimum-area rectangle and the height.\n";
+  for (const auto& o : ctx.objects) {
+    const Vec3 d = pipeline::footprint_size(o.mesh.mesh.vertices, Plane{Vec3::UnitZ(), 0.0}) * 1e3;
+    sizes += fmt::format("{}: [{:.2f}, {:.2f}, {:.2f}]\n", o.spec.file_stem(), d[0], d[1], d[2]);
+  }
+  write_file_atomic((folder / "sizes.yaml").string(), sizes);
 }
 
 TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, const std::vector<LoadedObject>& clutter,

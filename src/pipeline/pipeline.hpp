@@ -231,6 +231,12 @@ Completion complete(const View& view, const std::optional<Plane>& table, const C
 void judge(Completion& completion, const Cloud& observed, const completion::SuperquadricOptions& bounds,
            const VerdictOptions& options);
 
+/// \brief The size of a shape standing on a table: the sorted extents (largest first) of the
+/// minimum-area rectangle around its footprint on the table (rotating calipers over the convex
+/// hull of the points projected on the plane) and its height along the table normal, m. The same
+/// measure for a completion and for a true mesh. Zero for no points.
+Vec3 footprint_size(const std::vector<Vec3>& points, const Plane& table);
+
 /// Largest extent of points along their own principal axes (m); 0 for fewer than 2 points.
 double principal_extent(const std::vector<Vec3>& points);
 

@@ -270,3 +270,20 @@ TEST(Pipeline, PrincipalExtentIsRotationInvariant) {
   for (const Vec3& p : box) turned.push_back(turn * p + Vec3(1, 2, 3));
   EXPECT_NEAR(pipeline::principal_extent(turned), 0.1, 1e-9);
 }
+
+// The size measure of the captures experiment: a 90 x 60 x 150 mm box turned 30 degrees about the
+// table normal and shifted keeps its sorted size exactly (rotating calipers find the box's own
+// rectangle); a cylinder's footprint rectangle is its diameter squared.
+TEST(Pipeline, FootprintSizeIsTheMinimumAreaRectangleAndTheHeight) {
+  Mesh box = box_mesh();
+  const Eigen::AngleAxisd yaw(M_PI / 6, Vec3::UnitZ());
+  for (Vec3& v : box.vertices) v = yaw * v + Vec3(0.3, -0.1, 0.0);
+  const Vec3 s = pipeline::footprint_size(box.vertices, Plane{Vec3::UnitZ(), 0.0});
+  EXPECT_NEAR(s[0], 0.150, 1e-9);
+  EXPECT_NEAR(s[1], 0.090, 1e-9);
+  EXPECT_NEAR(s[2], 0.060, 1e-9);
+  const Vec3 c = pipeline::footprint_size(can_mesh().vertices, Plane{Vec3::UnitZ(), 0.0});
+  EXPECT_NEAR(c[0], 0.120, 1e-9);                      // the height is the largest
+  EXPECT_NEAR(c[1], 0.066, 0.066 * (1 - std::cos(M_PI / 96)) + 1e-9);  // a 96-gon's width
+  EXPECT_NEAR(c[2], 0.066, 0.066 * (1 - std::cos(M_PI / 96)) + 1e-9);
+}
