@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "app/experiments.hpp"
@@ -158,6 +159,10 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   pipeline::CompletionSpec spec = variant->spec;
   spec.method = pipeline::Method::kExtrusion;
   spec.rotational.record_trace = figure;
+  // The paper's cut is a 30 % patch, not all a sensor would see: its silhouette is not the
+  // object's, so the free-space rule (which reads the table around the silhouette as seen) does
+  // not apply to it.
+  if (view == "cut") spec.verdict.free_space_max = std::numeric_limits<double>::infinity();
   // Every variant draws the same numbers (the stream is the View's): an ablation compares settings, not luck.
   const pipeline::Completion c = pipeline::complete(o.view, table, spec);
   r.set("digest", c.digest);

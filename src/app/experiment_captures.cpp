@@ -25,7 +25,7 @@ using results::TrialRecord;
 
 const std::vector<std::string> kColumns{
     "object", "view", "method", "kind", "points", "table", "table_flipped", "size_1_mm", "size_2_mm", "size_3_mm",
-    "size_error_max", "below_table_mm", "observed_height_mm", "completed_height_mm", "height_ratio", "fit_to_observed_mm",
+    "size_error_max", "below_table_mm", "free_space", "observed_height_mm", "completed_height_mm", "height_ratio", "fit_to_observed_mm",
     "accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm", "completion_ms", "digest"};
 
 struct CaptureView {
@@ -186,6 +186,7 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
     r.set("size_error_max", worst);
   }
   r.set("below_table_mm", c.below_table * 1e3);
+  r.set("free_space", c.free_space);
   double observed = 0, completed_top = -std::numeric_limits<double>::infinity(), completed_bottom = -completed_top;
   for (const Vec3& p : cloud.points) observed = std::max(observed, table->signed_distance(p));
   for (const Vec3& p : shape) completed_top = std::max(completed_top, table->signed_distance(p)),

@@ -24,7 +24,7 @@ const std::vector<std::string> kColumns{
     "object", "paper_object", "location", "trial", "input", "points", "observed_points", "fit_ms", "symmetry_ms",
     "accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm", "iterations", "size_a_mm", "size_b_mm",
     "size_c_mm", "e1", "e2", "delta1_px", "delta2_mm", "symmetry_found", "kind", "observed_extent_mm",
-    "completed_extent_mm", "below_table_mm", "converged", "digest"};
+    "completed_extent_mm", "below_table_mm", "free_space", "converged", "digest"};
 
 /// The paper's Table I (seconds), per object: P1..P5 and the printed average.
 struct PaperRow {
@@ -125,6 +125,7 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
   r.set("observed_extent_mm", c.observed_extent * 1e3);
   r.set("completed_extent_mm", c.completed_extent * 1e3);
   r.set("below_table_mm", c.below_table * 1e3);
+  r.set("free_space", c.free_space);
   const std::vector<Vec3>* mirrored = c.kind == pipeline::Kind::kSuperquadricMirrored ? &c.symmetry->mirrored.points : nullptr;
   if (ctx.report() && t.trial == 0 && t.location == ctx.locations.front()) {
     SceneFigure f;

@@ -213,6 +213,7 @@ Completion complete(const View& input, const std::optional<Plane>& table, const 
     c.completed = Cloud{};
     c.family = grasp::GraspFamily{};
   }
+  if (c.completed_shape() && c.method != Method::kVisibleOnly) c.free_space = free_space_violation(c, view);
   judge(c, view.cloud, sq, spec.verdict);
   c.times.total_ms = total.elapsed_ms();
   c.digest = completion_digest(c);

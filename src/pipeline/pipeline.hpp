@@ -96,6 +96,10 @@ struct VerdictOptions {
   /// A superquadric half-axis within this relative distance of its bound counts as at the bound
   /// (Ceres stops on the bound up to rounding). Default 1e-3.
   double bound_tolerance = 1e-3;
+  /// More than this share of the completion's surface lies where the sensor saw through
+  /// (free_space_violation). Default 0.20, chosen on the tuning half of benchmarks/captures-sim
+  /// (completions within 5 mm accuracy: at most 0.169; beyond 15 mm: at least 0.246).
+  double free_space_max = 0.20;
 };
 
 /// \brief Everything `complete` needs besides the View and the table; defaults are the project's.
@@ -192,6 +196,7 @@ struct Completion {
   double observed_extent = 0;  ///< the observed cloud's largest principal extent (m)
   double completed_extent = 0; ///< the completion's largest principal extent (m)
   double below_table = 0;      ///< how far the completion reaches below a known table (m, >= 0)
+  double free_space = 0;       ///< free_space_violation of the completion (share, 0..1)
   std::optional<completion::SymmetryResult> symmetry;
   std::optional<completion::SuperquadricFit> superquadric;
   std::optional<completion::ExtrusionChoice> extrusion;
@@ -226,10 +231,23 @@ Completion complete(const View& view, const std::optional<Plane>& table, const C
 /// the completion. Sets status (ok or suspect; failed stays failed), reason, below_table,
 /// observed_extent and completed_extent. Suspect when — and only when — a superquadric half-axis
 /// reaches its bound (size_min or size_max within bound_tolerance), the completion extends more
-/// than `below_table` below a known table, or its largest size exceeds oversize_factor × the
-/// observed extent.
+/// than `below_table` below a known table, its largest size exceeds oversize_factor × the
+/// observed extent, or more than free_space_max of its surface lies where the sensor saw through
+/// (`completion.free_space`, set by `complete` before judging).
 void judge(Completion& completion, const Cloud& observed, const completion::SuperquadricOptions& bounds,
            const VerdictOptions& options);
+
+/// \brief Share of a completion's surface that the sensor saw through (free-space consistency,
+/// from the View alone): completed points (at most 4000, evenly strided) are projected into the
+/// View's image (a virtual one splatted from its cloud when it has none); a point is a violation
+/// when it lies more than `depth_tolerance` in front of the measured depth of an object pixel
+/// (within `mask_margin_px` of the mask), or, outside the mask, when the sensor measured something
+/// farther behind it (a real image) or the known table lies behind it along its ray (a View without
+/// an image, whose background the segmenter removed). Points within `table_band` of a known table
+/// are not judged outside the mask (segmenters cut the lowest centimetre away). Points outside the
+/// image are not counted. Returns 0 for no counted point.
+double free_space_violation(const Completion& completion, const View& view, double depth_tolerance = 0.01,
+                            int mask_margin_px = 3, double table_band = 0.015);
 
 /// \brief The size of a shape standing on a table: the sorted extents (largest first) of the
 /// minimum-area rectangle around its footprint on the table (rotating calipers over the convex

@@ -58,9 +58,54 @@ void judge(Completion& c, const Cloud& observed, const completion::SuperquadricO
   if (c.completed_extent > options.oversize_factor * c.observed_extent)
     reasons.push_back(fmt::format("the completion's largest size {:.1f} mm exceeds {:g} x the observed extent {:.1f} mm",
                                   c.completed_extent * 1e3, options.oversize_factor, c.observed_extent * 1e3));
+  if (c.free_space > options.free_space_max)
+    reasons.push_back(fmt::format("{:.0f} % of the completion's surface lies where the sensor saw through it (more than {:.0f} %)",
+                                  c.free_space * 100, options.free_space_max * 100));
   c.status = reasons.empty() ? Status::kOk : Status::kSuspect;
   c.reason.clear();
   for (const auto& r : reasons) c.reason += (c.reason.empty() ? "" : "; ") + r;
+}
+
+double free_space_violation(const Completion& c, const View& input, double depth_tolerance, int mask_margin_px,
+                            double table_band) {
+  if (c.completed.points.empty()) return 0.0;
+  const View view = input.has_image() ? input : completion::with_virtual_image(input, Intrinsics{}, 2);
+  const Intrinsics& K = view.intrinsics;
+  const Pose camera_T_world = view.world_T_camera.inverse();
+  const Vec3 eye = view.world_T_camera.translation();
+  const std::size_t n = c.completed.points.size();
+  const std::size_t stride = std::max<std::size_t>(1, (n + 3999) / 4000);
+  std::size_t counted = 0, violations = 0;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const Vec3& q = c.completed.points[i];
+    const Vec3 pc = camera_T_world * q;
+    if (!(pc.z() > 1e-6)) continue;
+    const Vec2 px = K.project(pc);
+    const int u = int(std::lround(px.x())), v = int(std::lround(px.y()));
+    if (!view.depth.contains(u, v)) continue;
+    ++counted;
+    bool near_mask = false;
+    for (int dv = -mask_margin_px; dv <= mask_margin_px && !near_mask; ++dv)
+      for (int du = -mask_margin_px; du <= mask_margin_px && !near_mask; ++du)
+        near_mask = view.mask.contains(u + du, v + dv) && view.mask.at(u + du, v + dv) != 0;
+    const float measured = view.depth.at(u, v);
+    if (near_mask) {
+      if (view.mask.at(u, v) != 0 && measured > 0 && pc.z() < measured - depth_tolerance) ++violations;
+      continue;
+    }
+    if (input.has_image()) {
+      if (measured > 0 && measured > pc.z() + depth_tolerance) ++violations;
+    } else if (c.table_known && c.table.signed_distance(q) > table_band) {
+      // Where the ray through q meets the table: the sensor saw the table there unless q hid it.
+      const Vec3 dir = (q - eye).normalized();
+      const double along = c.table.normal.dot(dir);
+      if (along < -1e-9) {
+        const double t = -c.table.signed_distance(eye) / along;  // eye + t dir on the plane
+        if (t > (q - eye).norm() + depth_tolerance) ++violations;
+      }
+    }
+  }
+  return counted ? double(violations) / double(counted) : 0.0;
 }
 
 namespace {
@@ -145,6 +190,7 @@ results::Json completion_json(const Completion& c) {
   j["observed_extent_m"] = c.observed_extent;
   j["completed_extent_m"] = c.completed_extent;
   j["below_table_m"] = c.below_table;
+  j["free_space_violation"] = c.free_space;
   j["completed_points"] = c.completed.size();
   j["mesh_faces"] = c.mesh.faces.size();
   if (c.symmetry) {

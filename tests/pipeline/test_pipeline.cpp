@@ -184,6 +184,12 @@ TEST(Verdict, EachRuleFlagsItsCaseAndOnlyIt) {
     EXPECT_EQ(sq.status, pipeline::Status::kSuspect);
     EXPECT_NE(sq.reason.find("bound"), std::string::npos) << sq.reason;
   }
+  // A completion lying where the sensor saw through it (free_space_violation above 0.20).
+  pipeline::Completion seen_through = completion_with_box({0, 0, 0}, {0.09, 0.09, 0.06});
+  seen_through.free_space = 0.3;
+  pipeline::judge(seen_through, observed, bounds, rules);
+  EXPECT_EQ(seen_through.status, pipeline::Status::kSuspect);
+  EXPECT_NE(seen_through.reason.find("where the sensor saw through"), std::string::npos) << seen_through.reason;
   // A failed completion stays failed.
   pipeline::Completion failed;
   failed.status = pipeline::Status::kFailed;
@@ -286,4 +292,37 @@ TEST(Pipeline, FootprintSizeIsTheMinimumAreaRectangleAndTheHeight) {
   EXPECT_NEAR(c[0], 0.120, 1e-9);                      // the height is the largest
   EXPECT_NEAR(c[1], 0.066, 0.066 * (1 - std::cos(M_PI / 96)) + 1e-9);  // a 96-gon's width
   EXPECT_NEAR(c[2], 0.066, 0.066 * (1 - std::cos(M_PI / 96)) + 1e-9);
+}
+
+// Free-space consistency on a known case: the can's true shape, seen by the simulated Kinect,
+// lies where the sensor saw it (almost nothing seen through); the same shape 60 mm deeper away
+// from the camera is seen through wherever its far part shows above the can's silhouette.
+TEST(Pipeline, FreeSpaceViolationSeparatesTheTrueShapeFromAnInflatedOne) {
+  const View view = simulated_view(can_mesh(), "C3");
+  const Plane table{Vec3::UnitZ(), 0.0};
+  pipeline::Completion truth;
+  truth.status = pipeline::Status::kOk;
+  truth.table_known = true;
+  truth.table = table;
+  const Mesh can = transformed(can_mesh(), Pose(Eigen::Translation3d(0.35, 0.0, 0.0)));
+  RandomStream rng(StreamKey{1, "test", "can", "C3", 0, "samples"});
+  for (int i = 0; i < 4000; ++i) {
+    const auto& f = can.faces[rng.uniform_int(can.faces.size())];
+    double a = rng.uniform(), b = rng.uniform();
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    truth.completed.points.push_back(can.vertices[f[0]] + a * (can.vertices[f[1]] - can.vertices[f[0]]) +
+                                     b * (can.vertices[f[2]] - can.vertices[f[0]]));
+  }
+  const double true_share = pipeline::free_space_violation(truth, view);
+  EXPECT_LT(true_share, 0.05);
+  pipeline::Completion inflated = truth;
+  for (Vec3& p : inflated.completed.points)
+    if (p.x() > 0.35) p.x() += 0.06;  // the back half pushed 60 mm away from the camera (+x)
+  EXPECT_GT(pipeline::free_space_violation(inflated, view), 0.2);
+  // Without an image the known table stands in for the background the segmenter removed.
+  Cloud points;
+  points.points = view.cloud.points;
+  const View no_image = pipeline::observe_cloud(points, view.viewpoint(), table);
+  EXPECT_LT(pipeline::free_space_violation(truth, no_image), 0.05);
+  EXPECT_GT(pipeline::free_space_violation(inflated, no_image), 0.2);
 }
