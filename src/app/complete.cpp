@@ -18,34 +18,8 @@ namespace {
 
 using results::Json;
 
-/// Whitespace-separated numbers of a small text file: exactly `count` finite values.
-std::vector<double> read_numbers(const fs::path& path, std::size_t count, const std::string& option,
-                                 const std::string& expected) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(option + " " + path.string() + ": not a regular file");
-  if (fs::file_size(path, ec) > 4096) throw InputError(option + " " + path.string() + ": larger than 4096 bytes (expected " + expected + ")");
-  std::ifstream in(path);
-  std::vector<double> v;
-  std::string token;
-  while (in >> token) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(x))
-      throw InputError(fmt::format("{} {}: '{}' is not a finite number (expected {})", option, path.string(), token, expected));
-    v.push_back(x);
-  }
-  if (v.size() != count)
-    throw InputError(fmt::format("{} {}: {} numbers (expected {})", option, path.string(), v.size(), expected));
-  return v;
-}
-
 Pose read_camera_pose(const fs::path& path) {
-  const std::vector<double> v = read_numbers(path, 16, "--camera-pose", "16 numbers: the 4 x 4 world_T_camera, row by row");
+  const std::vector<double> v = read_number_file(path, 16, "--camera-pose " + path.string(), "16 numbers: the 4 x 4 world_T_camera, row by row");
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = v[std::size_t(4 * r + c)];
@@ -90,7 +64,7 @@ std::optional<Plane> given_table(const CompleteOptions& options) {
   if (options.table && options.table_file) throw InputError("--table and --table-file: give one of them");
   if (options.table) return pipeline::checked_table(*options.table, options.viewpoint, "--table");
   if (options.table_file) {
-    const std::vector<double> v = read_numbers(*options.table_file, 4, "--table-file", "one line 'a b c d': the plane a x + b y + c z + d = 0");
+    const std::vector<double> v = read_number_file(*options.table_file, 4, "--table-file " + options.table_file->string(), "one line 'a b c d': the plane a x + b y + c z + d = 0");
     return pipeline::checked_table(Eigen::Vector4d(v[0], v[1], v[2], v[3]), options.viewpoint,
                                    "--table-file " + options.table_file->string());
   }

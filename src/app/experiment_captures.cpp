@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "app/experiments.hpp"
+#include "app/sim_config.hpp"
 #include "eval/eval.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -82,22 +83,7 @@ std::vector<CaptureView> list_views(const fs::path& folder, const io::ConfigSect
 
 /// One line "a b c d" of finite numbers.
 Eigen::Vector4d read_plane(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<double> v;
-  std::string token;
-  while (in >> token && v.size() <= 4) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(x))
-      throw InputError(fmt::format("{}: '{}' is not a finite number (expected one line 'a b c d')", path.string(), token));
-    v.push_back(x);
-  }
-  if (v.size() != 4) throw InputError(path.string() + ": expected one line 'a b c d' (four numbers)");
+  const std::vector<double> v = read_number_file(path, 4, path.string(), "one line 'a b c d'");
   return Eigen::Vector4d(v[0], v[1], v[2], v[3]);
 }
 

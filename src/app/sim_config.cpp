@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 
 namespace symgrasp::app {
 
@@ -91,6 +92,31 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config) {
   o.normal_neighbours = int(p.integer("normal_neighbours", o.normal_neighbours, "k nearest neighbours for normals", 3, 1000));
   o.voxel_size = p.number("voxel_size", o.voxel_size, "voxel downsampling of object clouds, m (0: none)", 0.0, 1.0);
   return o;
+}
+
+std::vector<double> read_number_file(const fs::path& path, std::size_t count, const std::string& what,
+                                     const std::string& expected) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(what + ": not a regular file");
+  if (fs::file_size(path, ec) > 4096) throw InputError(what + ": larger than 4096 bytes (expected " + expected + ")");
+  std::ifstream in(path);
+  std::vector<double> v;
+  std::string token;
+  while (in >> token) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != token.size() || !std::isfinite(x))
+      throw InputError(fmt::format("{}: '{}' is not a finite number (expected {})", what, token, expected));
+    v.push_back(x);
+  }
+  if (v.size() != count)
+    throw InputError(fmt::format("{}: {} numbers (expected {})", what, v.size(), expected));
+  return v;
 }
 
 std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t) {

@@ -21,6 +21,12 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config);
 /// image (ground truth used only to say which cluster is the object under test); nullptr if none.
 const View* object_view(const perception::Perception& seen, const Image<int>& object_id, int id);
 
+/// The whitespace-separated numbers of a small text file (at most 4096 bytes): exactly `count`
+/// finite values, else an InputError starting with `what` (the file, or the option and the file)
+/// and saying what was `expected`.
+std::vector<double> read_number_file(const fs::path& path, std::size_t count, const std::string& what,
+                                     const std::string& expected);
+
 /// "NAME_LOCATION_tTRIAL": the stem of a trial's files.
 std::string trial_stem(const ExperimentContext& ctx, const TrialSpec& t);
 
