@@ -14,12 +14,12 @@ option(SYMGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SYMGRASP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
 # Baseline instruction set for the whole project: PCL's headers switch on __AVX__ while Debian's
-# library is built for SSE2, so -march=native crashes PCL (BUILD-NOTES pitfall 2).
+# library is built for SSE2, so -march=native crashes PCL (docs/BUILDING.md, pitfall 2).
 add_compile_options(-march=x86-64-v2 -Wall -Wextra -Wpedantic)
 
 # Reliability builds (issue 8). SYMGRASP_SANITIZE: ASan + UBSan for the unit tests (build-san,
 # scripts/test --sanitize). SYMGRASP_FUZZ: clang's libFuzzer targets of fuzz/ (build-fuzz,
-# scripts/fuzz). Both need Eigen's own alignment off under ASan, and PCL then works (BUILD-NOTES
+# scripts/fuzz). Both need Eigen's own alignment off under ASan, and PCL then works (docs/BUILDING.md,
 # pitfall 3); Debian's gcc drops --as-needed under -fsanitize (pitfall 5), so it is given again.
 option(SYMGRASP_SANITIZE "ASan + UBSan build of the unit tests (scripts/test --sanitize)" OFF)
 option(SYMGRASP_FUZZ "libFuzzer targets in fuzz/ (clang only; scripts/fuzz)" OFF)

@@ -1,4 +1,4 @@
-# Finds every library of the stack once, with the target names of ../shared/BUILD-NOTES.md.
+# Finds every library of the stack once, with the target names of docs/BUILDING.md.
 # Modules link only what they use; PCL and CGAL stay inside the few .cpp files that need them.
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

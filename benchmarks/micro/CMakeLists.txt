@@ -1,5 +1,5 @@
 # Google Benchmark micro-benchmarks of core (Philox streams) and eval (distances, surface metrics).
-# BUILD-NOTES pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures between runs only.
+# docs/BUILDING.md, pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures between runs only.
 add_executable(bench_core_eval bench_core_eval.cpp)
 target_link_libraries(bench_core_eval PRIVATE benchmark::benchmark symgrasp::core symgrasp::eval)
 set_target_properties(bench_core_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

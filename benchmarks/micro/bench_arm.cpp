@@ -1,6 +1,6 @@
 // Micro-benchmarks of symgrasp::arm: one closed-form IK solve (one branch and all eight), the
 // Jacobian with its manipulability, and the feasible arm-angle intervals of one branch.
-// BUILD-NOTES pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
+// docs/BUILDING.md, pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
 // between runs on the same machine only.
 //
 //   bench_arm [--benchmark_filter=REGEX] [--benchmark_min_time=SECONDS]

@@ -1,4 +1,4 @@
-// Micro-benchmarks of symgrasp::core and symgrasp::eval. BUILD-NOTES pitfall 9: Debian's
+// Micro-benchmarks of symgrasp::core and symgrasp::eval. docs/BUILDING.md, pitfall 9: Debian's
 // libbenchmark reports itself as a DEBUG build (the library's own build type, not this code's):
 // compare figures between runs on the same machine only.
 //

@@ -1,7 +1,7 @@
 // bench_extrusion: rotational extrusion analysis (hypotheses, RANSAC axis, hill climbing,
 // revolve) against the number of points (1k, 5k, 20k), and one evaluation of the grid energy
 // (eq. 3) against one of the exact Parzen kernel density, the analysis with a known table, on the paper's 30 % cut of a soda can
-// with Kinect-like noise. BUILD-NOTES pitfall 9: compare runs only.
+// with Kinect-like noise. docs/BUILDING.md, pitfall 9: compare runs only.
 #include <benchmark/benchmark.h>
 
 #include "completion/extrusion/extrusion.hpp"

@@ -3,7 +3,7 @@
 // simulated frame (ray cast, projector shadow, noise, edges, holes).
 //   bench_raycast [--mesh PATH] [benchmark flags]     default mesh: a procedural soda can
 // The object stands on the table at C3, the camera 0.8 m from it, looking down 45°.
-// BUILD-NOTES pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
+// docs/BUILDING.md, pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
 // between runs only.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>

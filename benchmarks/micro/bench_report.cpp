@@ -4,7 +4,7 @@
 // OpenCV charts at their default 1024 × 576: a grouped bar chart (14 groups × 3 series with
 // error bars and labels) and a box plot (14 groups × 2 series of 50 samples, reference line).
 // Wall-clock time (UseRealTime): llvmpipe rasterises on its own threads.
-// BUILD-NOTES pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
+// docs/BUILDING.md, pitfall 9: Debian's libbenchmark reports itself as a DEBUG build; compare figures
 // between runs on the same machine only.
 //
 //   bench_report [--benchmark_filter=REGEX] [--benchmark_min_time=SECONDS]

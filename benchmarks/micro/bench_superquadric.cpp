@@ -1,7 +1,7 @@
 // bench_superquadric: superquadric fit time against the number of points (1k, 5k, 20k), on the
 // observed front of a box-like shape (plain) and on the same points with their mirror images
 // (mirrored: twice the points, the paper's symmetry input), plus the mirror-plane search alone on a
-// simulated view. BUILD-NOTES pitfall 9: Debian's libbenchmark reports a DEBUG build; compare runs
+// simulated view. docs/BUILDING.md, pitfall 9: Debian's libbenchmark reports a DEBUG build; compare runs
 // only.
 #include <benchmark/benchmark.h>
 

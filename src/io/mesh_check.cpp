@@ -2,7 +2,7 @@
 //
 // Debian's assimp 5.2.5 crashes (SIGSEGV, failed assertions that abort) or loops forever on
 // malformed PLY files, and silently clamps out-of-range OBJ/OFF indices or fills missing PLY
-// coordinates with zeros (../shared/BUILD-NOTES.md pitfall 15). Files from users are untrusted:
+// coordinates with zeros (docs/BUILDING.md pitfall 15). Files from users are untrusted:
 // PLY, OBJ, STL and OFF are parsed here completely, without assimp, and only a file that is
 // well-formed from its first byte to its last face reaches the importer. Every loop is bounded by
 // the bytes present (never by a count the file announces), so a hostile header cannot make this

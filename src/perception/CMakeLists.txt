@@ -1,6 +1,6 @@
 # perception: depth image -> table plane + one View per object (DESIGN §6). PCL is private and in
 # one translation unit, pcl_backend.cpp; linked by component target, never ${PCL_LIBRARIES}
-# (BUILD-NOTES pitfall 1: the project strips VTK from pcl_features/pcl_2d).
+# (docs/BUILDING.md, pitfall 1: the project strips VTK from pcl_features/pcl_2d).
 symgrasp_module(perception
   SOURCES perception.cpp pcl_backend.cpp
   PUBLIC symgrasp::core

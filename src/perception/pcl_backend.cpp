@@ -1,5 +1,5 @@
 // The perception module's only translation unit with PCL headers (≈ 11 s and 0.65 GB of compiler
-// memory, BUILD-NOTES "Build cost"): normal estimation, voxel grid, RANSAC plane and Euclidean
+// memory, docs/BUILDING.md, "Build cost"): normal estimation, voxel grid, RANSAC plane and Euclidean
 // clustering. Everything else in the module works on symgrasp types.
 #include "perception/perception.hpp"
 

@@ -9,7 +9,7 @@
 // docs/CONVENTIONS.md §2 (world: table top z = 0, +z up; camera: OpenCV x right, y down, z forward).
 //
 // PCL stays behind this header: it is used only in pcl_backend.cpp (its headers cost ≈ 11 s and
-// 0.65 GB of compiler memory per translation unit, BUILD-NOTES "Build cost"). Every function is
+// 0.65 GB of compiler memory per translation unit, docs/BUILDING.md, "Build cost"). Every function is
 // deterministic: PCL's SACSegmentation is constructed with random = false (its own generator
 // seeded with a constant), normal estimation and clustering are single-threaded, and results are
 // put in an order that never depends on PCL's internals.
@@ -75,7 +75,7 @@ Cloud back_project(const Image<float>& depth, const Intrinsics& K, const Pose& w
 /// (Hoppe et al., "Surface reconstruction from unorganized points", SIGGRAPH 1992), with PCL's
 /// NormalEstimation over a kd-tree, each flipped to face `viewpoint`.
 ///
-/// The viewpoint is set explicitly: PCL's default sensor origin is (0, 0, 0) (BUILD-NOTES
+/// The viewpoint is set explicitly: PCL's default sensor origin is (0, 0, 0) (docs/BUILDING.md,
 /// pitfall 11). A point whose neighbourhood gives no normal (fewer than 3 neighbours: PCL
 /// returns NaN) gets the unit direction toward the viewpoint. Every returned
 /// normal n has |n| = 1 and n·(viewpoint − p) >= 0. Deterministic (single-threaded PCL).

@@ -1,5 +1,5 @@
 // The OSMesa context: creation as OpenGL 3.3 core, GL entry points through OSMesaGetProcAddress,
-// and the start-up check that GL answers at all (BUILD-NOTES pitfall 4).
+// and the start-up check that GL answers at all (docs/BUILDING.md, pitfall 4).
 #include "report/gl_context.hpp"
 
 #include <cstdio>
@@ -59,7 +59,7 @@ GlContext::GlContext() : window_(4, 0) {
     throw std::runtime_error(
         "report: glGetString(GL_VERSION) returned null after making the OSMesa context current: "
         "GL calls do not reach OSMesa (a system libGL/libOpenGL linked ahead of libOSMesa? "
-        "BUILD-NOTES pitfall 4)");
+        "docs/BUILDING.md, pitfall 4)");
   }
 }
 

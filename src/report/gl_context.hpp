@@ -1,7 +1,7 @@
 // Internal to src/report: the OSMesa context and the table of GL entry points the renderer uses.
 // Every entry point is fetched through OSMesaGetProcAddress rather than called by its exported
 // name: if a system libGL (glvnd) ever gets into the process ahead of libOSMesa, the exported
-// names would bind to it and render black with no error (BUILD-NOTES pitfall 4); the pointers
+// names would bind to it and render black with no error (docs/BUILDING.md, pitfall 4); the pointers
 // from OSMesa always dispatch to the OSMesa context.
 #pragma once
 

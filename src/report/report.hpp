@@ -11,7 +11,7 @@
 // Ownership: a Renderer owns one OSMesa context and its GL objects; geometry passed to draw calls
 // is copied (uploaded) at once, so callers may free it on return. Images are plain values.
 //
-// BUILD-NOTES pitfall 4: OSMesa renders black, silently, when the system libGL is linked before
+// docs/BUILDING.md, pitfall 4: OSMesa renders black, silently, when the system libGL is linked before
 // it. This module links libOSMesa only (never OpenGL::GL, GLEW or VTK), resolves every GL entry
 // point through OSMesaGetProcAddress (so a libGL pulled into the process by something else cannot
 // intercept the calls) and checks glGetString(GL_VERSION) at start-up.

@@ -1,5 +1,5 @@
 // Embree 3 ray casting of a scene: coherent 4 × 4 packets (rtcIntersect16), measured ≈ 4.7×
-// faster than single rays here (BUILD-NOTES pitfall 8), rows of tiles over TBB threads.
+// faster than single rays here (docs/BUILDING.md, pitfall 8), rows of tiles over TBB threads.
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -82,7 +82,7 @@ TEST(Ceres, RecoversExponentialCurveSingleThreaded) {
   EXPECT_NEAR(c, kC, 1e-6) << summary.BriefReport();
   EXPECT_LT(summary.final_cost, 1e-16);
   EXPECT_EQ(summary.num_threads_used, 1);
-  EXPECT_EQ(glog_files(), files_before) << "glog wrote log files (BUILD-NOTES pitfall 7)";
+  EXPECT_EQ(glog_files(), files_before) << "glog wrote log files (docs/BUILDING.md, pitfall 7)";
 }
 
 TEST(Ceres, GlogWritesNoLogFiles) {
@@ -91,7 +91,7 @@ TEST(Ceres, GlogWritesNoLogFiles) {
   // Any message would open the file sinks if logtostderr were off (pitfall 7).
   LOG(INFO) << "test_stack: glog writes to stderr only";
   google::FlushLogFiles(google::GLOG_INFO);
-  EXPECT_EQ(glog_files(), files_before) << "glog wrote log files (BUILD-NOTES pitfall 7)";
+  EXPECT_EQ(glog_files(), files_before) << "glog wrote log files (docs/BUILDING.md, pitfall 7)";
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Embree 3: a one-quad scene, single rays and a 16-ray packet (BUILD-NOTES pitfall 8: packets are
+// Embree 3: a one-quad scene, single rays and a 16-ray packet (docs/BUILDING.md, pitfall 8: packets are
 // the fast path for depth images, so both entry points must work here).
 #include <embree3/rtcore.h>
 

@@ -1,4 +1,4 @@
-// OpenCV 4.6, core + imgproc + imgcodecs only (BUILD-NOTES pitfall 10: never ${OpenCV_LIBS}).
+// OpenCV 4.6, core + imgproc + imgcodecs only (docs/BUILDING.md, pitfall 10: never ${OpenCV_LIBS}).
 // Depth images travel as 16-bit PNG in millimetres: the round trip must be lossless and keep the
 // type; distanceTransform must be the exact Euclidean one with DIST_MASK_PRECISE.
 #include "core/core.hpp"

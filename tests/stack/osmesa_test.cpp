@@ -1,6 +1,6 @@
 // OSMesa (Mesa 22.3, llvmpipe): an offscreen context renders into our own buffer. Linked with
 // PkgConfig::OSMESA only: with the system libGL/libOpenGL linked before libOSMesa the GL calls go
-// to the wrong library and the image stays black with no error (BUILD-NOTES pitfall 4).
+// to the wrong library and the image stays black with no error (docs/BUILDING.md, pitfall 4).
 // GL/gl.h comes from libgl-dev, a dependency of libosmesa6-dev.
 #include <GL/osmesa.h>
 

@@ -1,5 +1,5 @@
 // PCL 1.13: RANSAC plane segmentation and normal estimation oriented toward the camera. The only
-// translation unit of test_stack with PCL headers (≈ 11 s to compile, BUILD-NOTES "Build cost").
+// translation unit of test_stack with PCL headers (≈ 11 s to compile, docs/BUILDING.md, "Build cost").
 // Guards pitfall 2 (no -march=native / AVX: PCL crashes in RANSAC and cloud destructors when its
 // headers see __AVX__) and pitfall 11 (normals orient toward sensor_origin_, default (0,0,0)).
 #include "core/core.hpp"

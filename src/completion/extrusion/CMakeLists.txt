@@ -1,4 +1,4 @@
-# completion/extrusion: object completion from extrusions (paper §III-B; DESIGN §8).
+# completion/extrusion: object completion from extrusions (paper §III-B).
 # Rotational extrusion and the dynamic hill climbing minimizer (Yuret & de la Maza 1993); own
 # RANSAC line fit on the project's RandomStream, so no PCL here.
 symgrasp_module(extrusion

@@ -1,5 +1,5 @@
-// symgrasp completion/extrusion: object completion from extrusions (paper §III-B; shared/DESIGN.md
-// §8), completion pipeline B. This header holds
+// symgrasp completion/extrusion: object completion from extrusions (paper §III-B), completion
+// pipeline B. This header holds
 //  - a generic bounded minimizer, dynamic hill climbing (Yuret & de la Maza 1993), and
 //  - rotational extrusion: axis hypotheses from intersected normal lines, a RANSAC line through
 //    them, refinement of the axis by dynamic hill climbing on the paper's eq. 3, and the revolved
@@ -78,7 +78,7 @@ struct HillClimbingResult {
 };
 
 /// \brief Minimizes `f` over the box [lower, upper] by dynamic hill climbing (Yuret & de la Maza
-/// 1993; shared/DESIGN.md §8 step 3).
+/// 1993; the refinement step of paper §III-B).
 ///
 /// Parameters are normalized to [0, 1]^d. There are 2d + 2 step vectors: ±s·e_i for each
 /// coordinate and a pair (+u, −shrink·u) along u, the sum of the recent successful steps. Each
@@ -222,7 +222,7 @@ struct RotationalFit {
   std::vector<Line> trace;
 };
 
-/// \brief Rotational extrusion of a partial cloud (paper §III-B; shared/DESIGN.md §8 steps 1–4).
+/// \brief Rotational extrusion of a partial cloud (paper §III-B, steps 1–4 below).
 ///
 /// 1. Hypotheses: `pairs` random point pairs; each pair's normal lines are intersected (midpoint of
 ///    their shortest connecting segment); near-parallel pairs and long segments are skipped.
@@ -361,7 +361,7 @@ struct LinearFit {
   double analysis_ms = 0;
 };
 
-/// \brief Linear extrusion of a partial cloud (paper §III-B last paragraphs, Fig. 6; DESIGN §8).
+/// \brief Linear extrusion of a partial cloud (paper §III-B last paragraphs, Fig. 6).
 ///
 /// 1. Votes, in rounds: `pairs` random pairs of the points not yet explained; a pair whose
 ///    normals agree within normal_agreement_deg votes for their mean direction.
@@ -419,7 +419,7 @@ struct ExtrusionChoice {
 };
 
 /// \brief Runs fit_rotational and fit_linear and chooses by the share of normals each explains
-/// (DESIGN §8, issue "choice"): rotational when it explains at least `min_explained` and no less
+/// (the paper leaves the choice open; this rule is ours): rotational when it explains at least `min_explained` and no less
 /// than the linear score minus `rotational_margin`; else linear when it explains at least
 /// `min_explained`; else none.
 ExtrusionChoice choose_extrusion(const Cloud& cloud_with_normals, const RotationalOptions& rotational,

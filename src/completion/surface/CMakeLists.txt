@@ -9,7 +9,7 @@ symgrasp_module(surface
 # The sanitizer build (SYMGRASP_SANITIZE) leaves the CGAL Poisson unit out of instrumentation and
 # its tests out of the build unless SYMGRASP_SANITIZE_POISSON is set: it is the slowest unit to
 # compile, and UBSan reports a harmless null reference inside CGAL's Poisson header there
-# (BUILD-NOTES pitfall 3; tests/sanitizers/ubsan.supp suppresses it when it is instrumented).
+# (docs/BUILDING.md, pitfall 3; tests/sanitizers/ubsan.supp suppresses it when it is instrumented).
 option(SYMGRASP_SANITIZE_POISSON "Instrument and test CGAL Poisson in the sanitizer build too" OFF)
 if(SYMGRASP_SANITIZE AND NOT SYMGRASP_SANITIZE_POISSON)
   set_source_files_properties(poisson.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all")
