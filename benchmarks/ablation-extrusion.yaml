@@ -10,8 +10,6 @@ locations: [C3]
 trials: 4
 cut:
   output_points: 4000
-perception:
-  normal_neighbours: 120   # as benchmarks/accuracy.yaml
 accuracy:
   views: [cut, kinect]
   methods: [extrusion, visible-only]

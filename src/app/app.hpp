@@ -83,6 +83,8 @@ class ExperimentContext {
   std::shared_ptr<const ObjectResolver> resolver;  ///< for objects an experiment loads itself (clutter)
   std::vector<std::string> locations;  ///< from config `locations`
   int trials = 1;                      ///< from config `trials`
+  /// Per object, "tuning" or "held" (config `split: name-halves`); empty without a split.
+  std::vector<std::string> halves;
 
   /// The random stream of one (object, location, trial, stage).
   RandomStream stream(const TrialSpec& t, const std::string& stage) const;
@@ -188,6 +190,14 @@ class ObjectResolver {
 
 /// The objects of a config's `objects` list (every object of the default dataset when absent).
 std::vector<io::ObjectSpec> resolve_objects(const io::ConfigSection& config, const ObjectResolver& resolver);
+
+/// \brief The tuning / held-aside split of a run's objects (config key `split`).
+/// \param specs the run's objects.
+/// \param split "none" (no split: returns an empty vector) or "name-halves": the objects sorted by
+///        name, the first ceil(n/2) "tuning", the others "held" (a parameter is chosen on the first
+///        half and reported on both; the second never moves a default).
+/// \return one entry per object, in the order of `specs`.
+std::vector<std::string> object_halves(const std::vector<io::ObjectSpec>& specs, const std::string& split);
 
 /// Options of `bench complete` (the pipeline's `complete` on a cloud or a depth frame).
 struct CompleteOptions {

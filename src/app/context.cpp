@@ -88,8 +88,12 @@ void ExperimentContext::run_trials_multi(
       keyed.set("object", objects.at(t.object).spec.full_name());
       keyed.set("location", t.location);
       keyed.set("trial", t.trial);
+      if (!halves.empty()) {
+        keyed.set("half", halves.at(t.object));
+        keyed.set("category", objects.at(t.object).spec.truth.category);
+      }
       for (auto& [k, v] : r.values)
-        if (k != "object" && k != "location" && k != "trial") keyed.set(k, v);
+        if (!keyed.get(k)) keyed.set(k, v);
       keyed.status = r.status;
       keyed.reason = r.reason;
       r = std::move(keyed);

@@ -11,6 +11,7 @@
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
 #include "app/sim_config.hpp"
+#include "app/split_tables.hpp"
 #include "eval/eval.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -426,8 +427,12 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
           if (e.count) ctx.summaries.push_back(e);
         }
       }
-    ctx.write_output("accuracy.csv", results::to_csv(ctx.records, kColumns));
-    ctx.write_output("accuracy.md", markdown(ctx, s));
+    SplitTables split;
+    split.variant_of = [](const TrialRecord& r) { return r.text("view") + "/" + r.text("method"); };
+    split.variants = variants;
+    const std::string halves = split_tables(ctx, split);
+    ctx.write_output("accuracy.csv", results::to_csv(ctx.records, split_columns(ctx, kColumns)));
+    ctx.write_output("accuracy.md", markdown(ctx, s) + halves);
   };
 }
 

@@ -47,7 +47,7 @@ struct CapturesSettings {
   std::string table_mode = "plane";
   std::vector<std::string> methods;
   pipeline::CompletionSpec completion;
-  int normal_neighbours = 20;
+  int normal_neighbours = perception::kNeighboursFromCloud;
   std::vector<CaptureView> views;
   std::vector<std::string> objects;           // sorted names
   std::map<std::string, Vec3> sizes;          // metres, sorted descending
@@ -281,7 +281,7 @@ std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection
   s.eval_samples = std::size_t(c.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
   s.completion = pipeline::read_completion_spec(config);
   const io::ConfigSection p = config.section("perception", "normal estimation of the views");
-  s.normal_neighbours = int(p.integer("normal_neighbours", 20, "k nearest neighbours for normals", 3, 1000));
+  s.normal_neighbours = read_normal_neighbours(p);
   s.views = list_views(s.folder, c);
   for (const auto& v : s.views)
     if (s.objects.empty() || s.objects.back() != v.object) s.objects.push_back(v.object);

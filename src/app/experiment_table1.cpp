@@ -12,6 +12,7 @@
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
 #include "app/sim_config.hpp"
+#include "app/split_tables.hpp"
 #include "eval/eval.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -51,6 +52,7 @@ struct Table1Settings {
   std::size_t eval_samples = 20000;
   std::vector<std::string> inputs;
   std::vector<std::string> paper_names;  // parallel to the config's objects (may be empty)
+  std::size_t oracle_points = 3000;       // surface samples the oracle fits
 };
 
 /// Panels of the paper's Fig. 2 (the superquadric without and with mirroring), per object at the
@@ -60,11 +62,61 @@ struct Fig2Panels {
   std::map<std::string, std::map<std::string, Image<report::Rgb>>> panels;  // object -> input -> image
 };
 
+/// Surface metrics of a completion against the placed true mesh, into `r`.
+void set_metrics(TrialRecord& r, const pipeline::Completion& c, const Mesh& truth, RandomStream& eval_rng,
+                 std::size_t eval_samples) {
+  eval::SurfaceMetricsOptions eo;
+  eo.ground_truth_samples = eval_samples;
+  const eval::SurfaceMetrics m = eval::compare_meshes(c.mesh, truth, eval_rng, eo);
+  r.set("accuracy_mm", m.accuracy.mean * 1e3);
+  r.set("completeness_mm", m.completeness.mean * 1e3);
+  r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
+  r.set("fscore_5mm", m.fscore_at(0.005));
+}
+
+/// The `oracle` input: one superquadric fitted, through the same pipeline and defaults, to points
+/// sampled from the whole true surface as placed (what one superquadric can represent of the object
+/// at all, the reference for irregular objects). No sensor, no perception.
+TrialRecord oracle_trial(ExperimentContext& ctx, const Table1Settings& s, const TrialSpec& t, const sim::Scene& scene) {
+  const Mesh truth = transformed(ctx.objects[t.object].mesh.mesh, scene.objects[0].world_T_object);
+  RandomStream samples = ctx.stream(t, "oracle");
+  Cloud surface = eval::sample_surface(truth, s.oracle_points, samples);
+  surface.normals.clear();  // estimated as for any cloud; a file's outward normals would be flipped to the sensor
+  const Plane table{Vec3::UnitZ(), 0.0};
+  const View view = pipeline::observe_cloud(surface, s.camera.world_T_camera.translation(), table);
+  pipeline::CompletionSpec spec = s.completion;
+  spec.method = pipeline::Method::kSuperquadric;
+  const pipeline::Completion c = pipeline::complete(view, table, spec);
+  TrialRecord r;
+  r.set("paper_object", t.object < s.paper_names.size() ? s.paper_names[t.object] : "");
+  r.set("input", t.variant);
+  r.set("observed_points", view.cloud.size());
+  r.set("kind", pipeline::KindToString(c.kind));
+  r.set("digest", c.digest);
+  // The verdict rules judge a sensor's view; the oracle saw everything. It is a reference: ok when fitted.
+  r.status = c.completed_shape() ? "ok" : "failed";
+  r.reason = c.completed_shape() ? "" : c.reason;
+  if (!c.completed_shape()) return r;
+  RandomStream eval_rng = ctx.stream(t, "eval");
+  set_metrics(r, c, truth, eval_rng, s.eval_samples);
+  r.set("points", view.cloud.size());
+  r.set("fit_ms", c.times.fit_ms);
+  r.set("iterations", c.superquadric->iterations);
+  r.set("size_a_mm", c.superquadric->shape.size.x() * 1e3);
+  r.set("size_b_mm", c.superquadric->shape.size.y() * 1e3);
+  r.set("size_c_mm", c.superquadric->shape.size.z() * 1e3);
+  r.set("e1", c.superquadric->shape.e1);
+  r.set("e2", c.superquadric->shape.e2);
+  r.set("converged", c.superquadric->converged);
+  return r;
+}
+
 TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const TrialSpec& t, Fig2Panels& fig2) {
   const LoadedObject& target = ctx.objects[t.object];
   const TableLocation location = table_location(t.location);
   sim::Scene scene;
   scene.add(target.spec.full_name(), target.mesh.mesh, location);
+  if (t.variant == "oracle") return oracle_trial(ctx, s, t, scene);
   const sim::RayCaster caster(scene);
   // The stream key has no variant: `symmetry` and `plain` rows see the same frame.
   const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
@@ -105,16 +157,10 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
                                                                                     : view->cloud.size();
   const Mesh truth = transformed(target.mesh.mesh, scene.objects[0].world_T_object);
   RandomStream eval_rng = ctx.stream(t, "eval");
-  eval::SurfaceMetricsOptions eo;
-  eo.ground_truth_samples = s.eval_samples;
-  const eval::SurfaceMetrics m = eval::compare_meshes(c.mesh, truth, eval_rng, eo);
+  set_metrics(r, c, truth, eval_rng, s.eval_samples);
   r.set("points", input_points);
   r.set("fit_ms", c.times.symmetry_ms + c.times.fit_ms);  // the paper's time includes the plane search
   r.set("symmetry_ms", c.times.symmetry_ms);
-  r.set("accuracy_mm", m.accuracy.mean * 1e3);
-  r.set("completeness_mm", m.completeness.mean * 1e3);
-  r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
-  r.set("fscore_5mm", m.fscore_at(0.005));
   r.set("iterations", fit.iterations);
   r.set("size_a_mm", fit.shape.size.x() * 1e3);
   r.set("size_b_mm", fit.shape.size.y() * 1e3);
@@ -277,9 +323,13 @@ std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& 
   s.completion = pipeline::read_completion_spec(config);
   s.frames = read_frame_outputs(config);
   const io::ConfigSection t = config.section("table1", "options of the Table I experiment");
-  s.inputs = t.strings("inputs", {"symmetry", "plain"}, "inputs to the fit: symmetry (mirrored cloud) and/or plain");
+  s.inputs = t.strings("inputs", {"symmetry", "plain"},
+                       "inputs to the fit: symmetry (mirrored cloud), plain, and/or oracle (one superquadric "
+                       "fitted to samples of the whole true surface: what a superquadric can represent at all)");
   for (const auto& i : s.inputs)
-    if (i != "symmetry" && i != "plain") t.fail("inputs", "'" + i + "' is not one of symmetry, plain");
+    if (i != "symmetry" && i != "plain" && i != "oracle")
+      t.fail("inputs", "'" + i + "' is not one of symmetry, plain, oracle");
+  s.oracle_points = std::size_t(t.integer("oracle_points", 3000, "surface samples the oracle input fits", 100, 1000000));
   s.paper_names = t.strings("paper", {}, "the paper's object each config object stands in for, in order "
                             "(apple, milk, jam, raisins, creamer), for the paper's numbers beside ours");
   for (const auto& p : s.paper_names)
@@ -317,8 +367,14 @@ std::function<void(ExperimentContext&)> prepare_table1(const io::ConfigSection& 
       auto e = summarize(subset, input, "fit_ms", "median");
       if (e.count) ctx.summaries.push_back(e);
     }
-    ctx.write_output("table1.csv", results::to_csv(ctx.records, kColumns));
-    ctx.write_output("table1.md", markdown(ctx, s));
+    SplitTables split;
+    split.variant_of = [](const TrialRecord& r) { return r.text("input"); };
+    split.variants = s.inputs;
+    if (std::count(s.inputs.begin(), s.inputs.end(), "symmetry") && std::count(s.inputs.begin(), s.inputs.end(), "plain"))
+      split.difference = std::make_pair(std::string("symmetry"), std::string("plain"));
+    const std::string halves = split_tables(ctx, split);
+    ctx.write_output("table1.csv", results::to_csv(ctx.records, split_columns(ctx, kColumns)));
+    ctx.write_output("table1.md", markdown(ctx, s) + halves);
   };
 }
 

@@ -101,6 +101,17 @@ void remove_temporaries(const fs::path& out) {
 
 }  // namespace
 
+std::vector<std::string> object_halves(const std::vector<io::ObjectSpec>& specs, const std::string& split) {
+  if (split == "none") return {};
+  if (split != "name-halves") throw std::logic_error("object_halves: unknown split " + split);
+  std::vector<std::size_t> order(specs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return specs[a].name < specs[b].name; });
+  std::vector<std::string> halves(specs.size(), "held");
+  for (std::size_t k = 0; k < (specs.size() + 1) / 2; ++k) halves[order[k]] = "tuning";
+  return halves;
+}
+
 int execute_run(const RunOptions& options, const std::map<std::string, std::vector<results::TrialRecord>>* merged);
 
 int run_command(const RunOptions& options) {
@@ -180,6 +191,12 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
     std::vector<io::ObjectSpec> specs;
     if (experiment.uses_objects) specs = resolve_objects(config, *resolver);
+    const std::vector<std::string> halves = object_halves(
+        specs, config.string("split", "none",
+                             "none, or name-halves: the objects sorted by name, the first half (rounded up) the "
+                             "tuning half, the rest held aside; rows carry `half` and `category` and the tables "
+                             "report each half apart",
+                             {"none", "name-halves"}));
     config.check_no_unknown_keys();
     // Output files are named by safe_file_stem(name): two objects must not share one.
     std::map<std::string, std::string> stems;
@@ -205,6 +222,7 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     ctx.resolver = resolver;
     ctx.locations = locations;
     ctx.trials = trials;
+    ctx.halves = halves;
     ctx.objects.resize(specs.size());
     ctx.set_report(options.report);
     // The journal: what a --resume or a merge reads back (docs/RESULTS.md).

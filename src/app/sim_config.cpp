@@ -80,6 +80,23 @@ sim::CutOptions read_cut(const io::ConfigSection& config) {
   return o;
 }
 
+int read_normal_neighbours(const io::ConfigSection& perception) {
+  const std::string k = perception.string(
+      "normal_neighbours", "auto",
+      "k nearest neighbours for normals: auto (from each cloud's spacing and noise) or a number 3-1000");
+  if (k == "auto") return perception::kNeighboursFromCloud;
+  std::size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(k, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != k.size() || value < 3 || value > 1000)
+    perception.fail("normal_neighbours", "expected auto or a whole number 3-1000, got '" + k + "'");
+  return int(value);
+}
+
 perception::PerceptionOptions read_perception(const io::ConfigSection& config) {
   const io::ConfigSection p = config.section("perception", "table plane, clusters and normals (PCL)");
   perception::PerceptionOptions o;
@@ -89,7 +106,7 @@ perception::PerceptionOptions read_perception(const io::ConfigSection& config) {
   o.object_max_height = p.number("object_max_height", o.object_max_height, "and end this far above it, m", 0.0, 10.0);
   o.cluster_tolerance = p.number("cluster_tolerance", o.cluster_tolerance, "Euclidean cluster distance, m", 1e-5, 1.0);
   o.cluster_min_points = int(p.integer("cluster_min_points", o.cluster_min_points, "smallest cluster kept", 1, 100000000));
-  o.normal_neighbours = int(p.integer("normal_neighbours", o.normal_neighbours, "k nearest neighbours for normals", 3, 1000));
+  o.normal_neighbours = read_normal_neighbours(p);
   o.voxel_size = p.number("voxel_size", o.voxel_size, "voxel downsampling of object clouds, m (0: none)", 0.0, 1.0);
   return o;
 }

@@ -16,6 +16,8 @@ sim::SensorOptions read_sensor(const io::ConfigSection& config);
 sim::CutOptions read_cut(const io::ConfigSection& config);
 /// `perception:` table RANSAC, clustering, normals, downsampling.
 perception::PerceptionOptions read_perception(const io::ConfigSection& config);
+/// `perception.normal_neighbours`: `auto` (the default, perception::kNeighboursFromCloud) or k in 3-1000.
+int read_normal_neighbours(const io::ConfigSection& perception);
 
 /// The perceived View that covers most pixels of scene object `object_id` in the clean render's id
 /// image (ground truth used only to say which cluster is the object under test); nullptr if none.

@@ -15,6 +15,8 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -56,11 +58,92 @@ Vec3 toward(const Vec3& p, const Vec3& viewpoint) {
 
 }  // namespace
 
+CloudScale measure_cloud_scale(const std::vector<Vec3>& points, int neighbours) {
+  if (neighbours < 3) throw std::invalid_argument("measure_cloud_scale: neighbours must be >= 3, got " + std::to_string(neighbours));
+  const int kPlaneNeighbours = neighbours;
+  constexpr std::size_t kMaxSamples = 2000;
+  CloudScale scale;
+  if (points.size() < std::size_t(kPlaneNeighbours)) return scale;
+  const Vec3 origin = mean_of(points);
+  const auto cloud = to_pcl(points, origin);
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  const std::size_t stride = (points.size() + kMaxSamples - 1) / kMaxSamples;
+  std::vector<double> spacing, residual;
+  std::vector<int> index;
+  std::vector<float> squared;
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    if (tree.nearestKSearch(int(i), kPlaneNeighbours, index, squared) < kPlaneNeighbours) continue;
+    Vec3 mean = Vec3::Zero();
+    for (int j : index) mean += points[std::size_t(j)] - origin;
+    mean /= double(index.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j : index) {
+      const Vec3 d = points[std::size_t(j)] - origin - mean;
+      cov += d * d.transpose();
+    }
+    cov /= double(index.size());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+    const Vec3 lambda = eig.eigenvalues().cwiseMax(0.0);  // ascending
+    residual.push_back(std::sqrt(lambda(0)));
+    // k points uniform over a disc of radius r have in-plane variances r²/4 each: the disc's area
+    // per point is π r² / k = 2π (λ1 + λ2) / k. Unlike the nearest-neighbour distance this does
+    // not grow with the noise off the plane.
+    spacing.push_back(std::sqrt(2.0 * M_PI * (lambda(1) + lambda(2)) / double(index.size())));
+  }
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  scale.samples = residual.size();
+  scale.spacing = median(spacing);
+  scale.noise = median(residual);
+  return scale;
+}
+
+int normal_neighbours_for(const CloudScale& scale, std::size_t point_count) {
+  constexpr double kTilt = 0.05;  // rad: the PCA normal's expected tilt under the noise
+  constexpr int kMin = 10, kMax = 200;
+  if (!(scale.spacing > 0.0) || !std::isfinite(scale.noise)) return kMin;
+  const double k = 2.0 * std::sqrt(M_PI) * scale.noise / (scale.spacing * kTilt);
+  const double cap = std::max(double(kMin), std::min(double(kMax), double(point_count) / 3.0));
+  return int(std::lround(std::clamp(k, double(kMin), cap)));
+}
+
+int choose_normal_neighbours(const std::vector<Vec3>& points) {
+  constexpr int kFirst = 30, kRounds = 3, kMaxMeasure = 1000;
+  constexpr double kMeasureRadius = 0.0075;  // m: 30 neighbours of a real capture's 2.5 mm grid
+  CloudScale scale = measure_cloud_scale(points, kFirst);
+  if (!(scale.spacing > 0.0)) return normal_neighbours_for(scale, points.size());
+  // Measure the noise over at least a disc of kMeasureRadius: a denser cloud's 30 neighbours can
+  // lie within one of a disparity sensor's depth steps (about 3 mm at 1 m), where they are exactly
+  // coplanar and the noise reads zero.
+  int measured_at = int(std::min<double>(kMaxMeasure, std::ceil(M_PI * kMeasureRadius * kMeasureRadius /
+                                                                  (scale.spacing * scale.spacing))));
+  measured_at = std::min<int>(measured_at, int(points.size()));
+  if (measured_at > kFirst) scale = measure_cloud_scale(points, measured_at);
+  else measured_at = kFirst;
+  int k = normal_neighbours_for(scale, points.size());
+  for (int round = 0; round < kRounds && k > measured_at; ++round) {
+    // Noise comparable to the neighbourhood's radius is under-measured there (the nearest points
+    // in 3-D are those displaced alike): measure again over the neighbourhood just chosen.
+    measured_at = k;
+    scale = measure_cloud_scale(points, k);
+    const int next = normal_neighbours_for(scale, points.size());
+    if (next <= k) break;
+    k = next;
+  }
+  return k;
+}
+
 Cloud estimate_normals(const std::vector<Vec3>& points, const Vec3& viewpoint, int k) {
-  if (k < 3) throw std::invalid_argument("estimate_normals: k must be >= 3, got " + std::to_string(k));
+  if (k != kNeighboursFromCloud && k < 3)
+    throw std::invalid_argument("estimate_normals: k must be 0 (from the cloud) or >= 3, got " + std::to_string(k));
   Cloud out;
   out.points = points;
   if (points.empty()) return out;
+  if (k == kNeighboursFromCloud) k = choose_normal_neighbours(points);
 
   const Vec3 origin = mean_of(points);
   const auto cloud = to_pcl(points, origin);

@@ -24,7 +24,8 @@ void check_options(const PerceptionOptions& o) {
   if (!(o.cluster_tolerance > 0.0)) fail("cluster_tolerance must be > 0");
   if (o.cluster_min_points < 1 || o.cluster_max_points < o.cluster_min_points)
     fail("need 1 <= cluster_min_points <= cluster_max_points");
-  if (o.normal_neighbours < 3) fail("normal_neighbours must be >= 3");
+  if (o.normal_neighbours != kNeighboursFromCloud && o.normal_neighbours < 3)
+    fail("normal_neighbours must be 0 (from the cloud) or >= 3");
   if (!(o.voxel_size >= 0.0)) fail("voxel_size must be >= 0");
   if (!(o.min_depth <= o.max_depth)) fail("min_depth must be <= max_depth");
 }

@@ -42,8 +42,10 @@ struct PerceptionOptions {
   int cluster_min_points = 50;
   /// Clusters with more points are dropped. Default 1000000.
   int cluster_max_points = 1000000;
-  /// k, the number of nearest neighbours whose PCA gives a point's normal. Default 20.
-  int normal_neighbours = 20;
+  /// k, the number of nearest neighbours whose PCA gives a point's normal; `kNeighboursFromCloud`
+  /// (0, the default) chooses it per cloud from the cloud's own spacing and noise
+  /// (`normal_neighbours_for`). A fixed k >= 3 is used as given.
+  int normal_neighbours = 0;
   /// Voxel-grid leaf size applied to each object's cloud before its normals are estimated (m).
   /// Default 0.0: no downsampling.
   double voxel_size = 0.0;
@@ -71,6 +73,61 @@ struct PerceptionOptions {
 Cloud back_project(const Image<float>& depth, const Intrinsics& K, const Pose& world_T_camera,
                    double min_depth, double max_depth, std::vector<int>* pixel_index = nullptr);
 
+/// `k` of `estimate_normals` and `PerceptionOptions::normal_neighbours` that asks for the
+/// neighbourhood to be chosen from the cloud itself (`measure_cloud_scale`, `normal_neighbours_for`).
+inline constexpr int kNeighboursFromCloud = 0;
+
+/// The sampling and noise of a cloud, measured from the cloud alone.
+struct CloudScale {
+  /// Median sampling distance (m): the square root of the area per point of each sampled point's 30
+  /// nearest neighbours on their tangent plane (2π(λ₁ + λ₂)/30 for the two in-plane eigenvalues of
+  /// their covariance, as for points spread evenly over a disc). The pitch of a grid; about the
+  /// nearest-neighbour distance of a voxel-filtered capture, but not inflated by noise.
+  double spacing = 0.0;
+  /// Median local plane residual (m): for each sampled point, the square root of the smallest
+  /// eigenvalue of the covariance of its 30 nearest neighbours (the spread off the local tangent
+  /// plane; the statistic real capture sets are described by, about 1.1 mm for a Kinect v1 at 1 m).
+  double noise = 0.0;
+  /// Points the medians were taken over (every m-th point, at most 2000); 0 for fewer than 30 points.
+  std::size_t samples = 0;
+};
+
+/// \brief Spacing and noise of `points` (see `CloudScale`) over neighbourhoods of `neighbours`
+/// points. Deterministic; O(n log n).
+/// \param points points, metres.
+/// \param neighbours neighbourhood size, >= 3; default 30, the statistic real captures are
+///        described by.
+/// \return the scale; all zero when the cloud has fewer than `neighbours` points.
+/// \throws std::invalid_argument if neighbours < 3.
+CloudScale measure_cloud_scale(const std::vector<Vec3>& points, int neighbours = 30);
+
+/// \brief The number of neighbours whose PCA normal is accurate to about 3 degrees under the
+/// cloud's noise.
+///
+/// For N points of spacing s spread over a disc of radius r, with noise σ off the plane, the
+/// least-squares normal tilts by about 2σ / (r √N) (the in-plane coordinates have variance r²/4);
+/// with N = π r² / s² that is 2σ s / (√π r²). Asking for a tilt of θ = 0.05 rad gives
+/// k = N = 2√π σ / (s θ), clamped to [10, 200] and to a third of the cloud. A clean simulated view
+/// (σ ≈ 0.6 mm, s ≈ 1.6 mm) gets k ≈ 27; a real Kinect v1 capture (σ ≈ 1.15 mm, s ≈ 2.45 mm) 33;
+/// the paper's noisy 30 % cut (σ ≈ 1.4 mm along the rays at about 1 mm spacing) ≈ 100, where 20
+/// neighbours of a 3 mm wall mix both sheets and the noise into random normals. The bounds keep
+/// curvature bias small (200 neighbours of a 2.5 mm grid span about 2 cm).
+/// \param scale from `measure_cloud_scale`.
+/// \param point_count points in the cloud.
+/// \return k >= 3 (10 for an unmeasurable cloud: no spacing).
+int normal_neighbours_for(const CloudScale& scale, std::size_t point_count);
+
+/// \brief The normal estimation's k for `points`: `normal_neighbours_for` their scale, measured
+/// first over a disc of at least 7.5 mm radius (30 neighbours of a real capture's 2.5 mm grid; a
+/// denser cloud's 30 neighbours can lie within one of a disparity sensor's depth steps, about 3 mm
+/// at 1 m, where they are exactly coplanar and the noise reads zero), then, while that asks for
+/// more, over the k just chosen (at most three times: noise comparable to a neighbourhood's radius
+/// is under-measured within it, since the nearest points in 3-D are those the noise displaced
+/// alike).
+/// \param points points, metres.
+/// \return k in [10, 200].
+int choose_normal_neighbours(const std::vector<Vec3>& points);
+
 /// \brief Unit normals by principal component analysis of each point's k nearest neighbours
 /// (Hoppe et al., "Surface reconstruction from unorganized points", SIGGRAPH 1992), with PCL's
 /// NormalEstimation over a kd-tree, each flipped to face `viewpoint`.
@@ -81,10 +138,10 @@ Cloud back_project(const Image<float>& depth, const Intrinsics& K, const Pose& w
 /// normal n has |n| = 1 and n·(viewpoint − p) >= 0. Deterministic (single-threaded PCL).
 /// \param points points, metres (any frame; `viewpoint` in the same frame).
 /// \param viewpoint where the sensor was (m): normals are oriented toward it.
-/// \param k number of nearest neighbours (the point itself included), >= 3; 20 in
-///        `PerceptionOptions`.
+/// \param k number of nearest neighbours (the point itself included), >= 3, or
+///        `kNeighboursFromCloud` (0, `PerceptionOptions`' default): `choose_normal_neighbours`.
 /// \return cloud with `points` unchanged and one normal per point (empty for empty input).
-/// \throws std::invalid_argument if k < 3.
+/// \throws std::invalid_argument if k is neither 0 nor >= 3.
 Cloud estimate_normals(const std::vector<Vec3>& points, const Vec3& viewpoint, int k);
 
 /// \brief Voxel-grid downsampling (PCL VoxelGrid): one point, the centroid, per occupied cubic
@@ -151,7 +208,7 @@ struct Perception {
 /// `intrinsics` and `world_T_camera` are the inputs, `table` the fitted plane with its normal turned
 /// toward the camera (up in the world frame; the same in a real capture's camera frame), and `cloud` the
 /// cluster's points (voxel-downsampled when voxel_size > 0) with normals (`estimate_normals`,
-/// k = normal_neighbours) toward the camera position world_T_camera.translation().
+/// k = normal_neighbours, by default chosen per cluster from its spacing and noise) toward the camera position world_T_camera.translation().
 /// \param depth depth image, metres along the optical axis, 0 = no return; size K.width × K.height.
 /// \param K intrinsics of `depth`.
 /// \param world_T_camera camera pose.
@@ -172,9 +229,10 @@ Perception perceive(const Image<float>& depth, const Intrinsics& K, const Pose& 
 /// \param cloud the object's points, world frame (m), not empty.
 /// \param viewpoint sensor position (m), not at the cloud's centroid.
 /// \param up table normal direction (normalized here); default +z.
-/// \param k neighbours for normal estimation, >= 3; default 20.
+/// \param k neighbours for normal estimation, >= 3, or `kNeighboursFromCloud` (the default):
+///        chosen from the cloud.
 /// \throws std::invalid_argument for an empty cloud, a zero `up`, or a viewpoint at the centroid.
 View view_from_cloud(const Cloud& cloud, const Vec3& viewpoint, const Vec3& up = Vec3::UnitZ(),
-                     int k = 20);
+                     int k = kNeighboursFromCloud);
 
 }  // namespace symgrasp::perception

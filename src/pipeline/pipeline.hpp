@@ -153,11 +153,12 @@ CompletionSpec read_completion_spec(const io::ConfigSection& config, const Compl
 ///        View's table is the plane normal to `up` through the lowest point, a guess that
 ///        `complete` never uses as a constraint.
 /// \param up the table normal when no table is given (ignored with a table).
-/// \param normal_neighbours k of the normal estimation for a cloud without normals. Default 20.
+/// \param normal_neighbours k of the normal estimation for a cloud without normals; default
+///        perception::kNeighboursFromCloud (chosen from the cloud's spacing and noise).
 /// \throws InputError for an empty cloud, a zero or non-finite `up`, a viewpoint at the centroid,
 ///         or a table whose normal points away from the viewpoint.
 View observe_cloud(const Cloud& cloud, const Vec3& viewpoint, const std::optional<Plane>& table,
-                   const Vec3& up = Vec3::UnitZ(), int normal_neighbours = 20);
+                   const Vec3& up = Vec3::UnitZ(), int normal_neighbours = perception::kNeighboursFromCloud);
 
 /// \brief The objects of a depth frame: the table and one View per cluster above it (perception's
 /// `perceive`), in perceive's order. The table is the perceived plane for every View.

@@ -53,6 +53,9 @@ const std::vector<MetricInfo>& metric_registry() {
       {"suspect_trials", "", Better::kLower, false, 0.0,
        "trials whose completion a verdict rule flagged (status suspect: at a bound, below the table, oversized)"},
       {"ok_fraction", "", Better::kHigher, false, 0.0, "fraction of trials with status ok"},
+      {"garbage_ok_trials", "", Better::kLower, false, 0.0,
+       "trials with status ok whose accuracy exceeds 15 mm: garbage the verdict rules let through"},
+      {"symmetry_found", "", Better::kHigher, false, 0.0, "share of mirrored fits whose plane search found a plane"},
       // Timings: reported, never failed.
       {"load_ms", "ms", Better::kLower, true, 0.0, "mesh import and normalization time"},
       {"wall_ms", "ms", Better::kLower, true, 0.0, "wall time of the whole run"},

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "results/results.hpp"
@@ -374,6 +375,42 @@ TEST(Cli, TableOneGivesFiftyRowsAndMirroringCompletesBetter) {
   EXPECT_TRUE(fs::exists(d / "table1.md"));
 }
 
+// `split: name-halves`: the objects sorted by name, the first half (rounded up) tunes; every row
+// says its half and category, and the tables report each half. The oracle input (one superquadric
+// fitted to the whole true surface) covers the truth better than the same fit to the visible side.
+TEST(Cli, SplitHalvesGoByNameAndTheOracleSeesTheWholeSurface) {
+  const fs::path d = scratch("split");
+  const fs::path config = write(d / "split.yaml",
+                                "experiment: table1\nobjects: [soup_can, apple, bowl]\nlocations: [P1]\n"
+                                "split: name-halves\ntable1: {inputs: [plain, oracle]}\n");
+  const BenchRun r = bench("run --config " + config.string() + " --threads 2 --report off --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Json doc = Json::parse_file(d / "out" / "results.json");
+  std::map<std::string, std::map<std::string, double>> completeness;  // object -> input -> mm
+  for (const Json& rec : doc.find("records")->as_array()) {
+    const std::string object = rec.find("object")->as_string();
+    // Sorted: apple, bowl | soup_can.
+    EXPECT_EQ(rec.find("half")->as_string(), object == "household/soup_can" ? "held" : "tuning") << object;
+    EXPECT_EQ(rec.find("category")->as_string(), "rotational");
+    const std::string input = rec.find("input")->as_string(), status = rec.find("status")->as_string();
+    // A view may be suspect (the bowl's plain fit at P1 is at its bound); the oracle is a reference, ok when fitted.
+    ASSERT_EQ(status == "failed" || (input == "oracle" && status != "ok"), false) << object << rec.find("reason")->as_string();
+    completeness[object][rec.find("input")->as_string()] = rec.find("completeness_mm")->as_number();
+  }
+  ASSERT_EQ(completeness.size(), 3u);
+  for (const auto& [object, by_input] : completeness) EXPECT_LT(by_input.at("oracle"), by_input.at("plain")) << object;
+  bool tuning = false, held = false;
+  for (const Json& e : doc.find("summaries")->as_array()) {
+    const std::string group = e.find("group")->as_string();
+    tuning = tuning || group == "tuning/rotational/oracle";
+    held = held || group == "held/rotational/plain";
+  }
+  EXPECT_TRUE(tuning && held);
+  const std::string md = read(d / "out" / "table1.md");
+  EXPECT_NE(md.find("Tuning and held-aside halves"), std::string::npos);
+  EXPECT_NE(read(d / "out" / "table1.csv").find("object,paper_object,location,trial,half,category,input"), std::string::npos);
+}
+
 TEST(Cli, TableTwoGivesEveryRowAndExtrusionsFarMoreGrasps) {
   // benchmarks/table2.yaml as users run it: 4 objects × 3 locations × 2 methods × 20 executions.
   const fs::path d = scratch("table2");
@@ -651,6 +688,9 @@ TEST(Cli, OutOfRangeAndNonFiniteInputsAreExit2NamingTheKeyOrOption) {
       {"experiment: simulate\nobjects: [soda_can]\ncamera: {width: 8192}\n", "camera.width"},
       {"experiment: table1\nobjects: [soda_can]\nsuperquadric: {voxel_scales: [-0.01]}\n", "superquadric.voxel_scales"},
       {"experiment: simulate\nobjects: [soda_can]\nlocations: []\n", "locations"},
+      {"experiment: simulate\nobjects: [soda_can]\nperception: {normal_neighbours: 2}\n", "perception.normal_neighbours"},
+      {"experiment: simulate\nobjects: [soda_can]\nperception: {normal_neighbours: many}\n", "perception.normal_neighbours"},
+      {"experiment: simulate\nobjects: [soda_can]\nsplit: thirds\n", "split"},
   };
   for (const auto& c : configs) {
     const fs::path file = write(d / "c.yaml", c.config);

@@ -420,6 +420,74 @@ TEST(EstimateNormals, TooFewNeighboursFaceTheViewpoint) {
   EXPECT_THROW(estimate_normals(two, vp, 2), std::invalid_argument);
 }
 
+/// A square grid of `pitch` (m) in the plane z = 0, n × n points, each moved along z by Gaussian
+/// noise of standard deviation `sigma` (m).
+std::vector<Vec3> noisy_grid(int n, double pitch, double sigma, std::uint64_t seed) {
+  RandomStream rng(StreamKey{seed, "test_perception", "grid", "", 0, "noise"});
+  std::vector<Vec3> out;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out.emplace_back(i * pitch, j * pitch, sigma * rng.gaussian());
+  return out;
+}
+
+TEST(CloudScale, MeasuresTheSpacingAndTheNoiseOfANoisyPlane) {
+  // A 2.5 mm grid with 1 mm noise along the normal, about a real Kinect capture at 1 m. The spacing
+  // is the grid's area per point on the tangent plane, the pitch, up to the 30 neighbours of a grid
+  // filling a disc only roughly (10 %); the residual off a 30-point local plane is σ up to the
+  // (k − 3)/k of a fitted plane's degrees of freedom and the sampling of the median.
+  const CloudScale s = measure_cloud_scale(noisy_grid(60, 2.5 * kMm, 1.0 * kMm, 1));
+  EXPECT_GT(s.samples, 1000u);
+  EXPECT_NEAR(s.spacing, 2.5 * kMm, 0.25 * kMm);
+  EXPECT_NEAR(s.noise, 0.95 * kMm, 0.12 * kMm);
+  // Noise-free, the residual vanishes; the spacing is still the pitch.
+  const CloudScale clean = measure_cloud_scale(noisy_grid(40, 2.0 * kMm, 0.0, 1));
+  EXPECT_NEAR(clean.spacing, 2.0 * kMm, 0.2 * kMm);
+  EXPECT_LT(clean.noise, 1e-9);
+  EXPECT_EQ(measure_cloud_scale(noisy_grid(5, 2.0 * kMm, 0.0, 1)).samples, 0u);  // 25 < 30 points
+}
+
+TEST(CloudScale, NeighboursFollowTheTiltFormulaWithinTheirBounds) {
+  // k = 2√π σ / (s θ) with θ = 0.05 rad: σ = 1.15 mm at s = 2.45 mm (a real capture) gives 33.3.
+  EXPECT_EQ(normal_neighbours_for({2.45 * kMm, 1.15 * kMm, 100}, 5000), 33);
+  EXPECT_EQ(normal_neighbours_for({1.0 * kMm, 0.0, 100}, 5000), 10);           // noise-free: the floor
+  EXPECT_EQ(normal_neighbours_for({1.0 * kMm, 10.0 * kMm, 100}, 5000), 200);   // the ceiling
+  EXPECT_EQ(normal_neighbours_for({1.0 * kMm, 10.0 * kMm, 100}, 300), 100);    // a third of the cloud
+  EXPECT_EQ(normal_neighbours_for({}, 5000), 10);                              // not measured
+}
+
+TEST(CloudScale, DepthStepsAreNotReadAsANoiseFreeSurface) {
+  // A dense cloud (0.7 mm grid) of a slope z = 0.15 x quantized into 3 mm depth steps, as a
+  // disparity sensor at 1 m quantizes depth: terraces 20 mm wide. The 30 nearest neighbours of
+  // most points lie on one terrace, exactly coplanar (noise zero, k at its floor, normals straight
+  // up, 8.5° off the slope); measured over a 7.5 mm disc most neighbourhoods straddle a step.
+  std::vector<Vec3> terraces;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) {
+      const double x = i * 0.7 * kMm, y = j * 0.7 * kMm;
+      terraces.emplace_back(x, y, std::floor(0.15 * x / (3.0 * kMm)) * 3.0 * kMm);
+    }
+  EXPECT_LT(measure_cloud_scale(terraces, 30).noise, 1e-9);
+  EXPECT_GT(choose_normal_neighbours(terraces), 30);
+}
+
+TEST(EstimateNormals, FromTheCloudAreAccurateUnderNoiseWhereTwentyNeighboursAreNot) {
+  // The paper's cut: about 1.4 mm of noise at under 1 mm spacing. Twenty neighbours span a disc of
+  // about 2 mm radius, over which the normal tilts by 2σs/(√π r²) ≈ 16° an axis; the chosen k
+  // keeps it near 3° an axis (the median of the tilt's magnitude is 1.18 times that). Median angle
+  // to the true normal +z.
+  const std::vector<Vec3> grid = noisy_grid(70, 0.8 * kMm, 1.4 * kMm, 2);
+  auto median_tilt_deg = [&](int k) {
+    const Cloud c = estimate_normals(grid, Vec3(0.03, 0.03, 1.0), k);
+    std::vector<double> tilt;
+    for (const Vec3& n : c.normals) tilt.push_back(std::acos(std::min(1.0, n.z())) * 180.0 / kPi);
+    std::nth_element(tilt.begin(), tilt.begin() + std::ptrdiff_t(tilt.size() / 2), tilt.end());
+    return tilt[tilt.size() / 2];
+  };
+  const double chosen = median_tilt_deg(kNeighboursFromCloud), twenty = median_tilt_deg(20);
+  EXPECT_LT(chosen, 5.0);
+  EXPECT_GT(twenty, 2.0 * chosen);
+}
+
 TEST(Perceive, MasksHoldEachClusterAndAreDisjoint) {
   const Fixture& f = fixture();
   const Perception& p = f.seen;

@@ -226,7 +226,10 @@ TEST(Pipeline, ACloudTheMethodCannotCompleteIsFailedWithAReason) {
   RandomStream rng(StreamKey{1, "test", "blob", "-", 0, "points"});
   Cloud blob;
   for (int i = 0; i < 600; ++i) blob.points.emplace_back(0.3 + 0.05 * rng.uniform(), 0.05 * rng.uniform(), 0.02 + 0.05 * rng.uniform());
-  const View view = pipeline::observe_cloud(blob, Vec3(-0.15, 0, 0.75), Plane{Vec3::UnitZ(), 0.0});
+  // Normals from 20 neighbours, which in a volume of random points point anywhere: no surface of
+  // revolution or extrusion explains them. (Chosen from the cloud, the neighbourhood would span the
+  // whole blob, whose normals then come out radial, as a sphere's are.)
+  const View view = pipeline::observe_cloud(blob, Vec3(-0.15, 0, 0.75), Plane{Vec3::UnitZ(), 0.0}, Vec3::UnitZ(), 20);
   const pipeline::Completion c = pipeline::complete(view, view.table, spec_for(pipeline::Method::kExtrusion));
   EXPECT_EQ(c.status, pipeline::Status::kFailed);
   EXPECT_NE(c.reason.find("no extrusion explains the cloud"), std::string::npos) << c.reason;
