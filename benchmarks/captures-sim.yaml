@@ -6,6 +6,7 @@
 name: captures-sim
 experiment: captures
 seed: 1
+split: name-halves   # tuning half and held-aside half, as benchmarks/generalization-*.yaml
 captures:
   folder: ../results/captures-sim-make/captures
   methods: [superquadric+symmetry, superquadric, extrusion]

@@ -83,6 +83,8 @@ class ExperimentContext {
   std::shared_ptr<const ObjectResolver> resolver;  ///< for objects an experiment loads itself (clutter)
   std::vector<std::string> locations;  ///< from config `locations`
   int trials = 1;                      ///< from config `trials`
+  /// The config's `split` ("none" or "name-halves"), for experiments that find their objects themselves.
+  std::string split = "none";
   /// Per object, "tuning" or "held" (config `split: name-halves`); empty without a split.
   std::vector<std::string> halves;
 

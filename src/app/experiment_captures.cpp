@@ -16,6 +16,7 @@
 
 #include "app/experiments.hpp"
 #include "app/sim_config.hpp"
+#include "app/split_tables.hpp"
 #include "eval/eval.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -26,7 +27,7 @@ using results::TrialRecord;
 
 const std::vector<std::string> kColumns{
     "object", "view", "method", "kind", "points", "table", "table_flipped", "size_1_mm", "size_2_mm", "size_3_mm",
-    "size_error_max", "below_table_mm", "free_space", "observed_height_mm", "completed_height_mm", "height_ratio", "fit_to_observed_mm",
+    "size_error_max", "size_error_mean", "below_table_mm", "free_space", "observed_height_mm", "completed_height_mm", "height_ratio", "fit_to_observed_mm",
     "accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_5mm", "completion_ms", "digest"};
 
 struct CaptureView {
@@ -37,6 +38,7 @@ struct CaptureView {
 
 struct Truth {
   Mesh mesh;  // in the cloud's frame (world_T_object applied)
+  std::string category = "unknown";
 };
 
 struct CapturesSettings {
@@ -167,9 +169,14 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
   r.set("size_2_mm", size[1] * 1e3);
   r.set("size_3_mm", size[2] * 1e3);
   if (const auto it = s.sizes.find(v.object); it != s.sizes.end()) {
-    double worst = 0;
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(size[k] / it->second[k] - 1.0));
+    double worst = 0, sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::abs(size[k] / it->second[k] - 1.0);
+      worst = std::max(worst, e);
+      sum += e;
+    }
     r.set("size_error_max", worst);
+    r.set("size_error_mean", sum / 3.0);
   }
   r.set("below_table_mm", c.below_table * 1e3);
   r.set("free_space", c.free_space);
@@ -203,6 +210,107 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
   return r;
 }
 
+/// The object's category from truth.yaml (its own entry NAME or any view's NAME_K), else "unknown".
+std::string category_of(const CapturesSettings& s, const std::string& object) {
+  if (const auto it = s.truth.find(object); it != s.truth.end()) return it->second.category;
+  const auto it = s.truth.lower_bound(object + "_");
+  if (it != s.truth.end() && it->first.rfind(object + "_", 0) == 0) return it->second.category;
+  return "unknown";
+}
+
+/// An object's completions by one method across its views.
+struct SizeSpread {
+  std::string sizes = "–";   ///< "mean ± std" per dimension, mm
+  double cv_max = std::nan("");  ///< the largest std/mean of the three dimensions
+};
+
+SizeSpread size_spread(const std::vector<TrialRecord>& subset) {
+  SizeSpread out;
+  std::string sizes;
+  for (int k = 1; k <= 3; ++k) {
+    std::vector<double> v;
+    for (const auto& r : subset) {
+      const double x = r.number(fmt::format("size_{}_mm", k));
+      if (r.status != "failed" && std::isfinite(x)) v.push_back(x);
+    }
+    if (v.empty()) continue;
+    double mean = 0, var = 0;
+    for (double x : v) mean += x;
+    mean /= double(v.size());
+    for (double x : v) var += (x - mean) * (x - mean);
+    const double sd = v.size() > 1 ? std::sqrt(var / double(v.size() - 1)) : 0.0;
+    sizes += fmt::format("{}{:.0f} ± {:.0f}", sizes.empty() ? "" : " × ", mean, sd);
+    if (mean > 0) out.cv_max = std::isnan(out.cv_max) ? sd / mean : std::max(out.cv_max, sd / mean);
+  }
+  if (!sizes.empty()) out.sizes = sizes;
+  return out;
+}
+
+/// The must-show bars of a capture benchmark per object and method: the mean |size/true − 1| over
+/// the completed views and the cross-view coefficient of variation, each at most this.
+constexpr double kSizeBar = 0.10;
+
+/// With a split: each half and category per method (refusals, size error and spread, accuracy),
+/// also as summaries HALF/CATEGORY/METHOD.
+std::string split_markdown(ExperimentContext& ctx, const CapturesSettings& s) {
+  if (ctx.halves.empty()) return "";
+  using results::format_number;
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string half : {"tuning", "held"})
+    for (const std::string category : {"rotational", "linear", "rotational+linear", "irregular", "unknown"})
+      for (const auto& method : s.methods) {
+        std::vector<TrialRecord> subset;
+        std::size_t objects = 0, meeting = 0;
+        for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+          const std::string c = ctx.objects[o].spec.truth.category;
+          if (ctx.halves[o] != half || !(c == category || (category == "rotational+linear" && (c == "rotational" || c == "linear"))))
+            continue;
+          std::vector<TrialRecord> of_object;
+          for (const auto& r : ctx.records)
+            if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("method") == method) of_object.push_back(r);
+          if (of_object.empty()) continue;
+          ++objects;
+          const double error = results::summarize(of_object, "", "size_error_mean", "mean", results::SummaryRows::kCompleted).value;
+          const double cv = size_spread(of_object).cv_max;
+          meeting += error <= kSizeBar && cv <= kSizeBar;
+          subset.insert(subset.end(), of_object.begin(), of_object.end());
+        }
+        if (subset.empty()) continue;
+        std::size_t ok = 0, suspect = 0, failed = 0, garbage = 0;
+        for (const auto& r : subset) {
+          ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
+          garbage += r.status == "ok" && r.number("accuracy_mm") > 15.0;
+        }
+        auto mean_of = [&](const char* c) { return results::summarize(subset, "", c, "mean", results::SummaryRows::kCompleted).value; };
+        auto mean_ok = [&](const char* c) { return results::summarize(subset, "", c, "mean", results::SummaryRows::kOk).value; };
+        const std::string group = half + "/" + category + "/" + method;
+        if (auto e = results::summarize(subset, group, "size_error_mean", "mean"); e.count) ctx.summaries.push_back(e);
+        for (const char* metric : {"size_error_mean", "size_error_max", "accuracy_mm", "completeness_mm"}) {
+          auto e = results::summarize(subset, group + "-completed", metric, "mean", results::SummaryRows::kCompleted);
+          if (e.count) ctx.summaries.push_back(e);
+        }
+        ctx.summaries.push_back({group, "failed_trials", "value", double(failed), subset.size()});
+        ctx.summaries.push_back({group, "garbage_ok_trials", "value", double(garbage), subset.size()});
+        rows.push_back({half, category, method, std::to_string(objects), fmt::format("{}/{}/{}", ok, suspect, failed),
+                        format_number(100.0 * double(failed) / double(subset.size()), 1),
+                        format_number(mean_of("size_error_mean"), 3), format_number(mean_of("size_error_max"), 3),
+                        format_number(mean_ok("size_error_mean"), 3), fmt::format("{}/{}", meeting, objects), format_number(mean_of("accuracy_mm"), 2),
+                        format_number(mean_of("completeness_mm"), 2), std::to_string(garbage)});
+      }
+  const std::vector<std::string> header{"half", "category", "method", "objects", "views ok/suspect/failed", "refused (%)",
+                                        "|size/true − 1| mean", "|size/true − 1| max dim", "|size/true − 1| mean, ok views",
+                                        "objects within 0.10 (size and CV)",
+                                        "accuracy (mm)", "completeness (mm)", "ok views > 15 mm"};
+  const std::string caption =
+      "Objects sorted by name: the first half (rounded up) tunes, the second is held aside. Refused: views the method "
+      "did not complete (failed). |size/true − 1|: per view the mean (and the largest) over the three sorted "
+      "dimensions, then the mean over the completed views (ok and suspect; and over the ok views alone: what a user "
+      "who discards suspect completions measures); an object is within 0.10 when both that mean and its "
+      "cross-view coefficient of variation (largest of the three) are at most 0.10.";
+  ctx.add_table("Tuning and held-aside halves", caption, header, rows);
+  return "\n## Tuning and held-aside halves\n\n" + caption + "\n\n" + results::markdown_table(header, rows);
+}
+
 std::string markdown(ExperimentContext& ctx, const CapturesSettings& s) {
   using results::format_number;
   std::vector<std::vector<std::string>> rows;
@@ -216,33 +324,18 @@ std::string markdown(ExperimentContext& ctx, const CapturesSettings& s) {
         ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
         below += r.status != "failed" && r.number("below_table_mm") > 5.0;
       }
-      std::string sizes, cv_text;
-      double cv_max = std::nan("");
-      for (int k = 1; k <= 3; ++k) {
-        std::vector<double> v;
-        for (const auto& r : subset) {
-          const double x = r.number(fmt::format("size_{}_mm", k));
-          if (r.status != "failed" && std::isfinite(x)) v.push_back(x);
-        }
-        if (v.empty()) continue;
-        double mean = 0, var = 0;
-        for (double x : v) mean += x;
-        mean /= double(v.size());
-        for (double x : v) var += (x - mean) * (x - mean);
-        const double sd = v.size() > 1 ? std::sqrt(var / double(v.size() - 1)) : 0.0;
-        sizes += fmt::format("{}{:.0f} ± {:.0f}", sizes.empty() ? "" : " × ", mean, sd);
-        if (mean > 0) cv_max = std::isnan(cv_max) ? sd / mean : std::max(cv_max, sd / mean);
-      }
+      const SizeSpread spread = size_spread(subset);
       auto mean_of = [&](const char* c) { return results::summarize(subset, "", c, "mean", results::SummaryRows::kCompleted).value; };
-      rows.push_back({object, method, fmt::format("{}/{}/{}", ok, suspect, failed), sizes.empty() ? "–" : sizes,
-                      format_number(cv_max, 3), format_number(mean_of("size_error_max"), 3), std::to_string(below),
+      rows.push_back({object, method, fmt::format("{}/{}/{}", ok, suspect, failed), spread.sizes,
+                      format_number(spread.cv_max, 3), format_number(mean_of("size_error_mean"), 3),
+                      format_number(mean_of("size_error_max"), 3), std::to_string(below),
                       format_number(mean_of("height_ratio"), 2), format_number(mean_of("fit_to_observed_mm"), 2),
                       format_number(results::summarize(subset, "", "completion_ms", "median", results::SummaryRows::kCompleted).value, 1),
                       format_number(mean_of("accuracy_mm"), 2), format_number(mean_of("completeness_mm"), 2),
                       format_number(mean_of("fscore_5mm"), 3)});
     }
   const std::vector<std::string> header{"object", "method", "views ok/suspect/failed", "size (mm, mean ± std)", "CV max",
-                                        "|size/true − 1| max", "> 5 mm below table", "height ratio",
+                                        "|size/true − 1| mean", "|size/true − 1| max dim", "> 5 mm below table", "height ratio",
                                         "fit to observed (mm)", "time (ms)", "accuracy (mm)", "completeness (mm)", "F@5mm"};
   ctx.add_table("Captures", "Per object and method, over its views (captures.md).", header, rows);
   return fmt::format("# Captures ({})\n\nEvery view of `{}` completed by each method as `bench complete` completes it "
@@ -306,18 +399,24 @@ std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection
       import.up = "z";
       Truth entry;
       entry.mesh = transformed(io::load_mesh(mesh, import).mesh, pose_of(t, "world_T_object"));
+      entry.category = t.string("category", "unknown", "rotational | linear | irregular | unknown: the rows' category",
+                                {"rotational", "linear", "irregular", "unknown"});
       s.truth[name] = std::move(entry);
     }
     truth.check_no_unknown_keys();
   }
   return [s](ExperimentContext& ctx) {
     ctx.objects.clear();
+    std::vector<io::ObjectSpec> specs;
     for (const auto& name : s.objects) {
       LoadedObject o;
       o.spec.dataset = "captures";
       o.spec.name = name;
+      o.spec.truth.category = category_of(s, name);
+      specs.push_back(o.spec);
       ctx.objects.push_back(std::move(o));
     }
+    ctx.halves = object_halves(specs, ctx.split);
     std::vector<TrialSpec> trials;
     std::map<std::pair<std::string, int>, const CaptureView*> by_key;
     for (const auto& v : s.views) {
@@ -332,7 +431,7 @@ std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection
       std::vector<TrialRecord> subset;
       for (const auto& r : ctx.records)
         if (r.text("method") == method) subset.push_back(r);
-      for (const char* metric : {"size_error_max", "height_ratio", "fit_to_observed_mm", "accuracy_mm", "completeness_mm", "fscore_5mm"}) {
+      for (const char* metric : {"size_error_max", "size_error_mean", "height_ratio", "fit_to_observed_mm", "accuracy_mm", "completeness_mm", "fscore_5mm"}) {
         auto e = results::summarize(subset, method, metric, "mean");
         if (e.count) ctx.summaries.push_back(e);
       }
@@ -341,8 +440,8 @@ std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection
       ctx.summaries.push_back({method, "suspect_trials", "value", double(suspect), subset.size()});
       ctx.summaries.push_back({method, "failed_trials", "value", double(failed), subset.size()});
     }
-    ctx.write_output("captures.csv", results::to_csv(ctx.records, kColumns));
-    ctx.write_output("captures.md", markdown(ctx, s));
+    ctx.write_output("captures.csv", results::to_csv(ctx.records, split_columns(ctx, kColumns)));
+    ctx.write_output("captures.md", markdown(ctx, s) + split_markdown(ctx, s));
   };
 }
 

@@ -65,8 +65,8 @@ void write_capture(ExperimentContext& ctx, const SimulateSettings& s, const Tria
 void write_capture_truth(ExperimentContext& ctx, const SimulateSettings& s) {
   const fs::path folder = ctx.out_dir() / "captures";
   const Pose camera_T_world = s.camera.world_T_camera.inverse();
-  std::string yaml = "# Ground truth of the simulated views: the mesh in its object frame (metres) and its pose in the\n"
-                     "# view's frame (the camera frame), row by row.\n";
+  std::string yaml = "# Ground truth of the simulated views: the mesh in its object frame (metres), its pose in the\n"
+                     "# view's frame (the camera frame), row by row, and the object's category.\n";
   for (const auto& r : ctx.records) {
     if (r.status != "ok") continue;
     for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
@@ -81,6 +81,7 @@ void write_capture_truth(ExperimentContext& ctx, const SimulateSettings& s) {
       yaml += fmt::format("{}_{}:\n  mesh: meshes/{}.obj\n  world_T_object: [", name, capture_index(ctx, t), name);
       for (int i = 0; i < 16; ++i) yaml += fmt::format("{}{:.17g}", i ? ", " : "", m(i / 4, i % 4));
       yaml += "]\n";
+      yaml += fmt::format("  category: {}\n", ctx.objects[o].spec.truth.category);
       if (!fs::exists(folder / "meshes" / (name + ".obj"))) io::write_obj(ctx.objects[o].mesh.mesh, folder / "meshes" / (name + ".obj"));
     }
   }

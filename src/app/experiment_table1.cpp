@@ -93,9 +93,9 @@ TrialRecord oracle_trial(ExperimentContext& ctx, const Table1Settings& s, const 
   r.set("observed_points", view.cloud.size());
   r.set("kind", pipeline::KindToString(c.kind));
   r.set("digest", c.digest);
-  // The verdict rules judge a sensor's view; the oracle saw everything. It is a reference: ok when fitted.
-  r.status = c.completed_shape() ? "ok" : "failed";
-  r.reason = c.completed_shape() ? "" : c.reason;
+  // Judged by the same rules: an oracle at a bound (a concave bowl's) is no reference either.
+  r.status = pipeline::StatusToString(c.status);
+  r.reason = c.reason;
   if (!c.completed_shape()) return r;
   RandomStream eval_rng = ctx.stream(t, "eval");
   set_metrics(r, c, truth, eval_rng, s.eval_samples);

@@ -191,12 +191,12 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
     std::vector<io::ObjectSpec> specs;
     if (experiment.uses_objects) specs = resolve_objects(config, *resolver);
-    const std::vector<std::string> halves = object_halves(
-        specs, config.string("split", "none",
+    const std::string split = config.string("split", "none",
                              "none, or name-halves: the objects sorted by name, the first half (rounded up) the "
                              "tuning half, the rest held aside; rows carry `half` and `category` and the tables "
                              "report each half apart",
-                             {"none", "name-halves"}));
+                             {"none", "name-halves"});
+    const std::vector<std::string> halves = object_halves(specs, split);
     config.check_no_unknown_keys();
     // Output files are named by safe_file_stem(name): two objects must not share one.
     std::map<std::string, std::string> stems;
@@ -222,6 +222,7 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     ctx.resolver = resolver;
     ctx.locations = locations;
     ctx.trials = trials;
+    ctx.split = split;
     ctx.halves = halves;
     ctx.objects.resize(specs.size());
     ctx.set_report(options.report);

@@ -18,7 +18,8 @@ using results::TrialRecord;
 constexpr double kGarbageMm = 15.0;  // an ok completion this far off the truth is garbage
 
 const std::vector<std::string> kHalves{"tuning", "held"};
-const std::vector<std::string> kCategories{"rotational", "linear", "irregular", "unknown"};
+// "rotational+linear": the two categories the thresholds are stated on, together.
+const std::vector<std::string> kCategories{"rotational", "linear", "rotational+linear", "irregular", "unknown"};
 
 struct Counts {
   std::size_t ok = 0, suspect = 0, failed = 0, garbage = 0, symmetry_rows = 0, symmetry_found = 0;
@@ -54,7 +55,9 @@ std::string split_tables(ExperimentContext& ctx, const SplitTables& what) {
   for (const auto& r : ctx.records) {
     const std::string v = what.variant_of(r);
     if (!variants.count(v)) continue;
-    by_group[{r.text("half"), r.text("category"), v}].push_back(r);
+    const std::string category = r.text("category");
+    by_group[{r.text("half"), category, v}].push_back(r);
+    if (category == "rotational" || category == "linear") by_group[{r.text("half"), "rotational+linear", v}].push_back(r);
     by_object[{r.text("object"), v}].push_back(r);
   }
   std::vector<std::vector<std::string>> rows;

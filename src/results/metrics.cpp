@@ -25,6 +25,12 @@ const std::vector<MetricInfo>& metric_registry() {
       {"hausdorff_p95_mm", "mm", Better::kLower, false, 0.2, "95th percentile Hausdorff distance"},
       {"axis_angle_deg", "deg", Better::kLower, false, 0.1, "angle between fitted and true axis"},
       {"axis_offset_mm", "mm", Better::kLower, false, 0.1, "distance between fitted and true axis"},
+      // Captures (sizes a user can measure without the truth).
+      {"size_error_mean", "", Better::kLower, false, 0.005,
+       "|completed size / true size - 1| averaged over the three sorted dimensions (footprint rectangle, height)"},
+      {"size_error_max", "", Better::kLower, false, 0.005, "the largest of the three |completed size / true size - 1|"},
+      {"height_ratio", "", Better::kNeither, false, 0.01, "completed height / observed height above the table"},
+      {"fit_to_observed_mm", "mm", Better::kLower, false, 0.05, "mean distance of the observed points to the completion"},
       // Dataset checks.
       {"volume_error_pct", "%", Better::kLower, false, 0.01,
        "|mesh volume - analytic volume| / analytic volume, after the file round trip"},

@@ -393,8 +393,8 @@ TEST(Cli, SplitHalvesGoByNameAndTheOracleSeesTheWholeSurface) {
     EXPECT_EQ(rec.find("half")->as_string(), object == "household/soup_can" ? "held" : "tuning") << object;
     EXPECT_EQ(rec.find("category")->as_string(), "rotational");
     const std::string input = rec.find("input")->as_string(), status = rec.find("status")->as_string();
-    // A view may be suspect (the bowl's plain fit at P1 is at its bound); the oracle is a reference, ok when fitted.
-    ASSERT_EQ(status == "failed" || (input == "oracle" && status != "ok"), false) << object << rec.find("reason")->as_string();
+    // A view may be suspect (the bowl's plain fit at P1 is at its bound), judged as any completion.
+    ASSERT_NE(status, "failed") << object << " " << input << ": " << rec.find("reason")->as_string();
     completeness[object][rec.find("input")->as_string()] = rec.find("completeness_mm")->as_number();
   }
   ASSERT_EQ(completeness.size(), 3u);

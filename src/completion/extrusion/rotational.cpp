@@ -440,6 +440,9 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   fit.trace = std::move(chosen.trace);
   Line axis = chosen.axis;
   axis.direction = oriented(axis.direction);
+  // With a table, h grows away from it (in a camera frame "up" is not +z): the bins' bottom end is
+  // the table's.
+  if (opt.table && axis.direction.dot(opt.table->normal) < 0.0) axis.direction = -axis.direction;
   axis.point = foot(axis.point, axis.direction, centroid);
   fit.axis = axis;
   fit.refine_ms = sw.elapsed_ms();
@@ -504,6 +507,13 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
       }
     }
     if (!std::isnan(r_out[b])) ++outer_bins;
+  }
+  // Seen only from inside (a bowl from above: no outward-facing wall point at any height), the
+  // outside is taken at the inside seen: a solid of the thinnest wall the view allows.
+  if (outer_bins == 0 && inner_bins > 0) {
+    for (int b = 0; b < nb; ++b) std::swap(r_out[b], r_in[b]);
+    outer_bins = inner_bins;
+    inner_bins = inner_points = 0;
   }
   auto fill = [nb](std::vector<double>& v) {  // linear interpolation over gaps; returns first/last
     int first = -1, last = -1;

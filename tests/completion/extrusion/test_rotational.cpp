@@ -312,6 +312,78 @@ TEST(FitRotational, WallsContinueDownToAKnownTable) {
   }
 }
 
+// The same in a camera-like frame, where up is -y (a capture's frame): the bins still start at
+// the table, so the walls continue down to it (the axis was oriented to +z before, which put the
+// table at the top end of the bins and left the lower half out).
+TEST(FitRotational, WallsContinueDownToATableInAnyFrame) {
+  const Mesh mesh = io::build_procedural_mesh(household("soup_can"));
+  const double H = height_of(mesh);
+  RandomStream srng = stream("soup_can", 0, "samples");
+  const Cloud all = eval::sample_surface(mesh, 20000, srng);
+  Pose camera_T_world = Pose::Identity();
+  camera_T_world.linear() = Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()).toRotationMatrix();  // +z -> -y
+  camera_T_world.translation() = Vec3(0.05, 0.2, 1.0);
+  const Vec3 view(0.3, 0.0, 0.8);
+  Cloud seen;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.points[i].z() > 0.5 * H && all.normals[i].dot(view - all.points[i]) > 0) {
+      seen.points.push_back(camera_T_world * all.points[i]);
+      seen.normals.push_back(camera_T_world.linear() * all.normals[i]);
+    }
+  const Vec3 up = camera_T_world.linear() * Vec3::UnitZ();
+  RotationalOptions o;
+  o.table = Plane{up, -up.dot(camera_T_world.translation())};
+  RandomStream rng = stream("soup_can", 0, "ransac");
+  const RotationalFit fit = fit_rotational(seen, o, rng);
+  ASSERT_TRUE(fit.found) << fit.reason;
+  double lowest = 1.0;
+  for (const Vec3& p : fit.completed.points) lowest = std::min(lowest, o.table->signed_distance(p));
+  EXPECT_NEAR(lowest, 0.0, 0.003);
+  const double true_area = polygon_area(household("soup_can").truth.profile);
+  EXPECT_NEAR(polygon_area(fit.profile), true_area, 0.1 * true_area);
+}
+
+// A bowl seen from straight above shows only its inside (the outer wall faces down and away) and
+// the segmenter's 10 mm above the table are gone: no outward-facing point at any height. The
+// outside is taken at the inside seen (the thinnest wall the view allows), a solid continued to
+// the table, instead of no profile at all.
+TEST(FitRotational, ABowlSeenOnlyFromInsideIsCompletedDownToTheTable) {
+  const Mesh mesh = io::build_procedural_mesh(household("bowl"));
+  RandomStream srng = stream("bowl", 0, "samples");
+  const Cloud all = eval::sample_surface(mesh, 20000, srng);
+  const Vec3 view(0.0, 0.0, 0.9);
+  Cloud seen;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Vec3& p = all.points[i];
+    r_max = std::max(r_max, Vec2(p.x(), p.y()).norm());
+    const Vec3 radial(p.x(), p.y(), 0.0);
+    const bool outward = all.normals[i].dot(radial) > 0.3 * radial.norm();
+    if (p.z() > 0.01 && !outward && all.normals[i].dot(view - p) > 0) {
+      seen.points.push_back(p);
+      seen.normals.push_back(all.normals[i]);
+    }
+  }
+  ASSERT_GT(seen.size(), 1000u);
+  RotationalOptions o;
+  o.table = Plane{Vec3::UnitZ(), 0.0};
+  RandomStream rng = stream("bowl", 0, "ransac");
+  const RotationalFit fit = fit_rotational(seen, o, rng);
+  ASSERT_TRUE(fit.found) << fit.reason;
+  ASSERT_GE(fit.profile.size(), 3u);
+  EXPECT_FALSE(fit.hollow);
+  double z_min = 1.0, r_fit = 0.0;
+  for (const Vec3& p : fit.completed.points) {
+    z_min = std::min(z_min, p.z());
+    r_fit = std::max(r_fit, (p - fit.axis.point - (p - fit.axis.point).dot(fit.axis.direction) * fit.axis.direction).norm());
+  }
+  EXPECT_NEAR(z_min, 0.0, 0.003);
+  // Its radius is the rim's inside: the true outer radius less a wall, within a few millimetres.
+  std::printf("bowl seen from inside: radius %.1f mm, true outer %.1f mm\n", r_fit * 1e3, r_max * 1e3);
+  EXPECT_LE(r_fit, r_max + 0.002);
+  EXPECT_GE(r_fit, r_max - 0.010);
+}
+
 // A roll whose inner wall is seen from 2.5 mm higher up than its outer wall (a through hole within
 // the 4 mm tolerance): both walls continue down to the table and every profile vertex is finite
 // (the inner bins between the two lowest observed heights were left undefined before).
