@@ -12,6 +12,9 @@ find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Ceres REQUIRED)
+# MuJoCo 2.2.2 (libmujoco-dev): its CMake config needs OpenGL (libgl-dev) and names libqhull_r's
+# include folder (libqhull-dev); docs/BUILDING.md, pitfall 16.
+find_package(mujoco 2.2 REQUIRED CONFIG)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs plot)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 

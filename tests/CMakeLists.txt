@@ -13,7 +13,7 @@ function(symgrasp_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(module core io eval perception sim completion results arm grasp report pipeline app stack bad_inputs)
+foreach(module core io eval perception sim completion results arm grasp physics report pipeline app stack bad_inputs)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

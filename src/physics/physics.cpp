@@ -1,0 +1,365 @@
+// The physics module's only translation unit with MuJoCo: the scene as MJCF text loaded from a
+// virtual file system, the hand driven along the grasp's path, the outcome read off the contacts.
+// MuJoCo 2.2.2 as Debian ships it (docs/BUILDING.md, pitfall 16): no mj_loadXMLString, no gravity
+// compensation; its default error handler exits the process, so ours throws.
+#include "physics/physics.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+namespace symgrasp::physics {
+namespace {
+
+constexpr double kGravity = 9.81;
+
+/// A MuJoCo error (its handler must not return): thrown through MuJoCo's C frames, which Debian
+/// builds with unwind tables.
+struct MujocoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+thread_local std::string* t_warnings = nullptr;  // the running trial's warning sink
+
+[[noreturn]] void throw_mujoco_error(const char* message) { throw MujocoError(std::string("MuJoCo: ") + message); }
+
+void record_mujoco_warning(const char* message) {
+  if (t_warnings) *t_warnings += std::string(t_warnings->empty() ? "" : "; ") + message;
+}
+
+void install_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = throw_mujoco_error;
+    mju_user_warning = record_mujoco_warning;
+  });
+}
+
+struct VfsDeleter {
+  void operator()(mjVFS* v) const {
+    mj_deleteVFS(v);
+    delete v;
+  }
+};
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+std::string number(double x) { return fmt::format("{:.9g}", x); }
+std::string vec(const Vec3& v) { return number(v.x()) + " " + number(v.y()) + " " + number(v.z()); }
+std::string quat(const Pose& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return number(q.w()) + " " + number(q.x()) + " " + number(q.y()) + " " + number(q.z());
+}
+
+void check_finite(const Pose& T, const char* what) {
+  if (!T.matrix().allFinite()) throw std::invalid_argument(std::string("simulate_grasp: ") + what + " is not finite");
+}
+
+void check_body(const RigidBody& b, const std::string& what, bool free) {
+  if (b.pieces.empty()) throw std::invalid_argument("simulate_grasp: " + what + " has no convex piece");
+  check_finite(b.world_T_body, what.c_str());
+  for (const ConvexPiece& p : b.pieces) {
+    if (p.vertices.size() < 4)
+      throw std::invalid_argument("simulate_grasp: a piece of " + what + " has " + std::to_string(p.vertices.size()) +
+                                  " vertices (a convex piece needs at least 4)");
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& v : p.vertices) {
+      if (!v.allFinite()) throw std::invalid_argument("simulate_grasp: a vertex of " + what + " is not finite");
+      mean += v;
+    }
+    mean /= double(p.vertices.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec3& v : p.vertices) cov += (v - mean) * (v - mean).transpose();
+    // A flat piece has no volume to collide with (and qhull refuses it): 0.1 mm thickness at least.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / double(p.vertices.size()), Eigen::EigenvaluesOnly);
+    if (!(std::sqrt(std::max(0.0, eig.eigenvalues()(0))) > 1e-4))
+      throw std::invalid_argument("simulate_grasp: a piece of " + what + " is flat (its vertices lie in a plane)");
+  }
+  if (free && !(b.mass > 0.0 && std::isfinite(b.mass)))
+    throw std::invalid_argument("simulate_grasp: the object's mass must be > 0, got " + std::to_string(b.mass));
+}
+
+std::string mesh_asset(const std::string& name, const ConvexPiece& piece) {
+  std::string s = "    <mesh name=\"" + name + "\" vertex=\"";
+  for (std::size_t i = 0; i < piece.vertices.size(); ++i) s += (i ? " " : "") + vec(piece.vertices[i]);
+  return s + "\"/>\n";
+}
+
+/// Duration of a move over `distance` at most `speed`, speeding up and slowing down at `accel`.
+double trapezoid_duration(double distance, double speed, double accel) {
+  const double ramp = speed / accel;
+  if (accel * ramp * ramp >= distance) return 2.0 * std::sqrt(distance / accel);  // triangular profile
+  return 2.0 * ramp + (distance - accel * ramp * ramp) / speed;
+}
+
+/// Position at time t of that move.
+double trapezoid_position(double t, double distance, double speed, double accel) {
+  const double T = trapezoid_duration(distance, speed, accel);
+  const double peak = std::min(speed, std::sqrt(distance * accel));
+  const double ramp = peak / accel;
+  if (t <= 0.0) return 0.0;
+  if (t >= T) return distance;
+  if (t < ramp) return 0.5 * accel * t * t;
+  if (t > T - ramp) return distance - 0.5 * accel * (T - t) * (T - t);
+  return 0.5 * accel * ramp * ramp + peak * (t - ramp);
+}
+
+/// The hand's starting pose: the TCP backed off along its approach (z) by the pre-grasp distance.
+Vec3 pregrasp_position(const Pose& world_T_tcp, const PhysicsOptions& o) {
+  return world_T_tcp.translation() - o.pregrasp_distance * world_T_tcp.linear().col(2);
+}
+
+}  // namespace
+
+std::string scene_mjcf(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,
+                       double opening, const PhysicsOptions& o) {
+  std::string x;
+  x += "<mujoco model=\"symgrasp_grasp\">\n";
+  x += "  <compiler angle=\"radian\" exactmeshinertia=\"true\"/>\n";
+  x += fmt::format("  <option timestep=\"{}\" gravity=\"0 0 {}\" cone=\"elliptic\" impratio=\"{}\">\n"
+                   "    <flag multiccd=\"enable\"/>\n  </option>\n",
+                   number(o.timestep), number(-kGravity), number(o.impratio));
+  x += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", o.max_contacts, o.max_constraints);
+  x += fmt::format("  <default>\n    <geom solref=\"{} {}\" solimp=\"{} {} {}\" friction=\"{} {} 0.0001\" condim=\"3\"/>\n"
+                   "  </default>\n",
+                   number(o.solref_timeconst), number(o.solref_dampratio), number(o.solimp_d0), number(o.solimp_dwidth),
+                   number(o.solimp_width), number(o.friction), number(o.torsional_friction));
+  x += "  <asset>\n";
+  for (std::size_t k = 0; k < scene.object.pieces.size(); ++k) x += mesh_asset(fmt::format("piece_{}", k), scene.object.pieces[k]);
+  for (std::size_t j = 0; j < scene.obstacles.size(); ++j)
+    for (std::size_t k = 0; k < scene.obstacles[j].pieces.size(); ++k)
+      x += mesh_asset(fmt::format("obstacle_{}_{}", j, k), scene.obstacles[j].pieces[k]);
+  x += "  </asset>\n  <worldbody>\n";
+  x += "    <geom name=\"table\" type=\"box\" size=\"2 2 0.05\" pos=\"0 0 -0.05\"/>\n";
+  for (std::size_t j = 0; j < scene.obstacles.size(); ++j)
+    for (std::size_t k = 0; k < scene.obstacles[j].pieces.size(); ++k)
+      x += fmt::format("    <geom name=\"obstacle_{0}_{1}\" type=\"mesh\" mesh=\"obstacle_{0}_{1}\" pos=\"{2}\" quat=\"{3}\"/>\n", j,
+                       k, vec(scene.obstacles[j].world_T_body.translation()), quat(scene.obstacles[j].world_T_body));
+  x += fmt::format("    <body name=\"object\" pos=\"{}\" quat=\"{}\">\n      <freejoint name=\"object\"/>\n",
+                   vec(scene.object.world_T_body.translation()), quat(scene.object.world_T_body));
+  // Density 1000 here; simulate_grasp scales mass and inertia to the object's mass after compiling.
+  for (std::size_t k = 0; k < scene.object.pieces.size(); ++k)
+    x += fmt::format("      <geom name=\"piece_{0}\" type=\"mesh\" mesh=\"piece_{0}\" density=\"1000\"/>\n", k);
+  x += "    </body>\n";
+  // The hand: three world-axis slides (position-controlled, force-limited) carrying the TCP frame,
+  // the palm behind the fingers, and two finger slides along the closing direction (inward).
+  const double finger_zc = g.tip_depth - 0.5 * g.finger_length;
+  const double palm_zc = g.tip_depth - g.finger_length - 0.5 * g.palm_depth;
+  x += fmt::format("    <body name=\"hand\" pos=\"{}\">\n", vec(pregrasp_position(world_T_tcp, o)));
+  x += "      <inertial pos=\"0 0 0\" mass=\"0.01\" diaginertia=\"1e-5 1e-5 1e-5\"/>\n";
+  for (const char* axis : {"x", "y", "z"})
+    x += fmt::format("      <joint name=\"hand_{0}\" type=\"slide\" axis=\"{1}\" damping=\"{2}\"/>\n", axis,
+                     std::string(axis) == "x" ? "1 0 0" : std::string(axis) == "y" ? "0 1 0" : "0 0 1",
+                     number(o.hand_damping));
+  x += fmt::format("      <body name=\"tcp\" quat=\"{}\">\n", quat(world_T_tcp));
+  x += fmt::format("        <geom name=\"palm\" type=\"box\" size=\"{} {} {}\" pos=\"0 0 {}\" mass=\"{}\"/>\n",
+                   number(0.5 * g.palm_width), number(0.5 * g.max_aperture + g.finger_thickness), number(0.5 * g.palm_depth),
+                   number(palm_zc), number(o.hand_mass));
+  for (int f = 0; f < 2; ++f) {
+    const double side = f == 0 ? -1.0 : 1.0;  // finger 0 on −y, finger 1 on +y
+    x += fmt::format("        <body name=\"finger_{0}\" pos=\"0 {1} {2}\">\n"
+                     "          <joint name=\"finger_{0}\" type=\"slide\" axis=\"0 {3} 0\" limited=\"true\" range=\"0 {4}\" "
+                     "armature=\"{5}\" damping=\"{6}\"/>\n"
+                     "          <geom name=\"pad_{0}\" type=\"box\" size=\"{7} {8} {9}\" mass=\"{10}\" condim=\"4\"/>\n"
+                     "        </body>\n",
+                     f, number(side * (0.5 * opening + 0.5 * g.finger_thickness)), number(finger_zc), number(-side),
+                     number(0.5 * opening), number(o.finger_armature), number(o.finger_damping), number(0.5 * g.finger_width),
+                     number(0.5 * g.finger_thickness), number(0.5 * g.finger_length), number(o.finger_mass));
+  }
+  x += "      </body>\n    </body>\n  </worldbody>\n  <actuator>\n";
+  for (const char* axis : {"x", "y", "z"})
+    x += fmt::format("    <position name=\"hand_{0}\" joint=\"hand_{0}\" kp=\"{1}\" forcelimited=\"true\" forcerange=\"{2} {3}\"/>\n",
+                     axis, number(o.hand_stiffness), number(-o.hand_force_limit), number(o.hand_force_limit));
+  // kp so that the force saturates at the limit once the target is 4 cm past the finger.
+  for (int f = 0; f < 2; ++f)
+    x += fmt::format("    <position name=\"finger_{0}\" joint=\"finger_{0}\" kp=\"{1}\" forcelimited=\"true\" forcerange=\"{2} {3}\"/>\n",
+                     f, number(o.finger_force / 0.04), number(-o.finger_force), number(o.finger_force));
+  x += "  </actuator>\n</mujoco>\n";
+  return x;
+}
+
+TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,
+                            double opening, const PhysicsOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  check_body(scene.object, "the object", true);
+  for (std::size_t j = 0; j < scene.obstacles.size(); ++j) check_body(scene.obstacles[j], fmt::format("obstacle {}", j), false);
+  check_finite(world_T_tcp, "the grasp pose");
+  if (!(opening > 0.0 && opening <= g.max_aperture + 1e-12))
+    throw std::invalid_argument(fmt::format("simulate_grasp: opening {} m outside (0, {}]", opening, g.max_aperture));
+  install_handlers();
+
+  TrialOutcome out;
+  std::string warnings;
+  t_warnings = &warnings;
+  struct Reset {
+    ~Reset() { t_warnings = nullptr; }
+  } reset;
+  try {
+    // The model: MJCF text as the one file of a heap-allocated VFS (mjVFS is 2 MB).
+    const std::string xml = scene_mjcf(scene, g, world_T_tcp, opening, o);
+    std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+    mj_defaultVFS(vfs.get());
+    const char* file = "scene.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), file, int(xml.size())) != 0) throw MujocoError("MuJoCo: cannot allocate the VFS file");
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], xml.data(), xml.size());
+    char error[1000] = "";
+    std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(file, vfs.get(), error, sizeof error));
+    if (!m) throw MujocoError(std::string("MuJoCo: the scene does not compile: ") + error);
+    // The object's mass: uniform density, so mass and inertia scale together.
+    const int object = mj_name2id(m.get(), mjOBJ_BODY, "object");
+    const double scale = scene.object.mass / m->body_mass[object];
+    m->body_mass[object] *= scale;
+    for (int k = 0; k < 3; ++k) m->body_inertia[3 * object + k] *= scale;
+    std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
+    if (!d) throw MujocoError("MuJoCo: cannot allocate the simulation data");
+
+    const int hand = mj_name2id(m.get(), mjOBJ_BODY, "hand");
+    const int table = mj_name2id(m.get(), mjOBJ_GEOM, "table");
+    int act_hand[3], act_finger[2], jnt_finger[2], pad[2];
+    for (int k = 0; k < 3; ++k) act_hand[k] = mj_name2id(m.get(), mjOBJ_ACTUATOR, (std::string("hand_") + "xyz"[k]).c_str());
+    for (int f = 0; f < 2; ++f) {
+      const std::string name = "finger_" + std::to_string(f);
+      act_finger[f] = mj_name2id(m.get(), mjOBJ_ACTUATOR, name.c_str());
+      jnt_finger[f] = mj_name2id(m.get(), mjOBJ_JOINT, name.c_str());
+      pad[f] = mj_name2id(m.get(), mjOBJ_GEOM, ("pad_" + std::to_string(f)).c_str());
+    }
+    // The hand's weight held by its z slide: its target is raised by the static sag.
+    const double sag = m->body_subtreemass[hand] * kGravity / o.hand_stiffness;
+    auto is_hand = [&](int geom) {
+      for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])
+        if (b == hand) return true;
+      return false;
+    };
+    auto is_object = [&](int geom) { return m->geom_bodyid[geom] == object; };
+    bool hit_table = false, hit_clutter = false;
+    auto scan_contacts = [&]() {
+      for (int c = 0; c < d->ncon; ++c) {
+        const int a = d->contact[c].geom1, b = d->contact[c].geom2;
+        for (const auto& [h, other] : {std::pair<int, int>{a, b}, std::pair<int, int>{b, a}}) {
+          if (!is_hand(h) || is_hand(other)) continue;
+          if (other == table) hit_table = true;
+          else if (!is_object(other)) hit_clutter = true;
+        }
+      }
+    };
+    auto finger_touches = [&](int f) {
+      for (int c = 0; c < d->ncon; ++c) {
+        const int a = d->contact[c].geom1, b = d->contact[c].geom2;
+        if ((a == pad[f] && is_object(b)) || (b == pad[f] && is_object(a))) return true;
+      }
+      return false;
+    };
+    auto object_position = [&]() { return Vec3(d->xpos[3 * object], d->xpos[3 * object + 1], d->xpos[3 * object + 2]); };
+    const int tcp = mj_name2id(m.get(), mjOBJ_BODY, "tcp");
+    auto tcp_position = [&]() { return Vec3(d->xpos[3 * tcp], d->xpos[3 * tcp + 1], d->xpos[3 * tcp + 2]); };
+    auto record = [&]() {
+      out.object_positions.push_back(object_position());
+      out.tcp_positions.push_back(tcp_position());
+    };
+    auto object_up = [&]() {  // the object frame's z axis in the world (xmat row-major)
+      const mjtNum* R = d->xmat + 9 * object;
+      return Vec3(R[2], R[5], R[8]);
+    };
+    Vec3 hand_target = Vec3::Zero();  // displacement of the hand from its start, world frame
+    double finger_target = 0.0;
+    auto step = [&](bool watch_hand) {
+      for (int k = 0; k < 3; ++k) d->ctrl[act_hand[k]] = hand_target[k] + (k == 2 ? sag : 0.0);
+      for (int f = 0; f < 2; ++f) d->ctrl[act_finger[f]] = finger_target;
+      mj_step(m.get(), d.get());
+      if (watch_hand) scan_contacts();
+    };
+    auto run_for = [&](double seconds, bool watch_hand) {
+      const int n = int(std::ceil(seconds / o.timestep - 1e-9));
+      for (int i = 0; i < n; ++i) step(watch_hand);
+    };
+
+    // 1. Settle.
+    run_for(o.settle_time, false);
+    const Vec3 settled = object_position(), settled_up = object_up();
+    record();
+    // 2. Approach along z of the TCP at approach_speed, then 0.05 s to come to rest.
+    const Vec3 approach = world_T_tcp.linear().col(2);
+    const int approach_steps = int(std::ceil(o.pregrasp_distance / (o.approach_speed * o.timestep)));
+    for (int i = 1; i <= approach_steps; ++i) {
+      hand_target = approach * std::min(o.pregrasp_distance, o.approach_speed * o.timestep * i);
+      step(true);
+    }
+    run_for(0.05, true);
+    const Vec3 approached = object_position();
+    record();
+    out.approach_displacement = (approached - settled).norm();
+    const double approach_tilt = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / M_PI;
+    // 3. Close until both fingers stall (after at least the stall time) or the timeout.
+    finger_target = 0.5 * opening + 0.04;
+    double slow = 0.0, closing = 0.0;
+    while (closing < o.close_timeout) {
+      step(true);
+      closing += o.timestep;
+      const bool still = std::abs(d->qvel[m->jnt_dofadr[jnt_finger[0]]]) < o.stall_speed &&
+                         std::abs(d->qvel[m->jnt_dofadr[jnt_finger[1]]]) < o.stall_speed;
+      slow = still ? slow + o.timestep : 0.0;
+      if (slow >= o.stall_time) break;
+    }
+    out.closed_width = opening - d->qpos[m->jnt_qposadr[jnt_finger[0]]] - d->qpos[m->jnt_qposadr[jnt_finger[1]]];
+    record();
+    const bool touching_closed = finger_touches(0) && finger_touches(1);
+    const bool hit_before_lift = hit_table || hit_clutter;
+    // 4. Lift along world z, 5. hold.
+    const Vec3 lift_from = hand_target;
+    const double lift_duration = trapezoid_duration(o.lift_height, o.lift_speed, o.lift_acceleration);
+    const int lift_steps = int(std::ceil(lift_duration / o.timestep - 1e-9));
+    for (int i = 1; i <= lift_steps; ++i) {
+      const double t = std::min(lift_duration, o.timestep * i);
+      hand_target = lift_from + Vec3(0, 0, trapezoid_position(t, o.lift_height, o.lift_speed, o.lift_acceleration));
+      step(false);
+    }
+    const double rise_lifted = object_position().z() - settled.z();
+    record();
+    run_for(o.hold_time, false);
+    record();
+    out.rise = object_position().z() - settled.z();
+    out.tilt_deg = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / M_PI;
+    out.simulated_s = d->time;
+    const bool touching = finger_touches(0) && finger_touches(1);
+
+    for (int w : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL, mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_INERTIA})
+      if (d->warning[w].number > 0 && warnings.find("warning") == std::string::npos)
+        warnings += fmt::format("{}MuJoCo warning {} ({} times)", warnings.empty() ? "" : "; ", w, d->warning[w].number);
+    if (!warnings.empty()) {
+      out.failure = "simulation: " + warnings;
+    } else if (out.rise >= o.success_rise && touching) {
+      out.success = true;
+    } else if (hit_before_lift) {
+      out.failure = hit_table ? "the hand hit the table" : "the hand hit clutter";
+    } else if (out.approach_displacement > o.approach_displacement_max || approach_tilt > o.approach_tilt_max_deg) {
+      out.failure = "pushed or knocked over while approaching";
+    } else if (!touching_closed) {
+      out.failure = "a finger missed the object";
+    } else if (rise_lifted < o.success_rise) {
+      out.failure = "slipped while lifting";
+    } else {
+      out.failure = "dropped while holding";
+    }
+  } catch (const MujocoError& e) {
+    out.success = false;
+    out.failure = std::string("simulation: ") + e.what();
+  }
+  out.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace symgrasp::physics
