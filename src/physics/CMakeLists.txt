@@ -1,5 +1,5 @@
 # physics: grasps executed on MuJoCo (private to physics.cpp).
 symgrasp_module(physics
-  SOURCES physics.cpp
-  PUBLIC symgrasp::core symgrasp::grasp
+  SOURCES physics.cpp decompose.cpp
+  PUBLIC symgrasp::core symgrasp::grasp symgrasp::io
   PRIVATE mujoco::mujoco fmt::fmt)

@@ -133,7 +133,11 @@ std::string scene_mjcf(const PhysicsScene& scene, const grasp::GripperGeometry& 
   x += fmt::format("  <option timestep=\"{}\" gravity=\"0 0 {}\" cone=\"elliptic\" impratio=\"{}\">\n"
                    "    <flag multiccd=\"enable\"/>\n  </option>\n",
                    number(o.timestep), number(-kGravity), number(o.impratio));
-  x += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", o.max_contacts, o.max_constraints);
+  std::size_t pieces = scene.object.pieces.size();
+  for (const RigidBody& b : scene.obstacles) pieces += b.pieces.size();
+  const std::size_t extra = pieces > 0 ? pieces - 1 : 0;
+  x += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", std::size_t(o.max_contacts) + 4 * extra,
+                   std::size_t(o.max_constraints) + 16 * extra);
   x += fmt::format("  <default>\n    <geom solref=\"{} {}\" solimp=\"{} {} {}\" friction=\"{} {} 0.0001\" condim=\"3\"/>\n"
                    "  </default>\n",
                    number(o.solref_timeconst), number(o.solref_dampratio), number(o.solimp_d0), number(o.solimp_dwidth),
@@ -190,6 +194,25 @@ std::string scene_mjcf(const PhysicsScene& scene, const grasp::GripperGeometry& 
                      f, number(o.finger_force / 0.04), number(-o.finger_force), number(o.finger_force));
   x += "  </actuator>\n</mujoco>\n";
   return x;
+}
+
+double convex_volume(const ConvexPiece& piece) {
+  RigidBody body;
+  body.pieces = {piece};
+  body.mass = 1.0;
+  check_body(body, "the piece", true);
+  install_handlers();
+  const std::string xml = "<mujoco>\n  <compiler exactmeshinertia=\"true\"/>\n  <asset>\n" + mesh_asset("piece", piece) +
+                          "  </asset>\n  <worldbody>\n    <body>\n      <freejoint/>\n"
+                          "      <geom type=\"mesh\" mesh=\"piece\" density=\"1000\"/>\n    </body>\n  </worldbody>\n</mujoco>\n";
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), "piece.xml", int(xml.size())) != 0) throw std::runtime_error("MuJoCo: cannot allocate the VFS file");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "piece.xml")], xml.data(), xml.size());
+  char error[1000] = "";
+  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML("piece.xml", vfs.get(), error, sizeof error));
+  if (!m) throw std::runtime_error(std::string("MuJoCo: the piece does not compile: ") + error);
+  return m->body_mass[1] / 1000.0;
 }
 
 TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,

@@ -9,6 +9,7 @@
 
 #include "core/core.hpp"
 #include "grasp/grasp.hpp"
+#include "io/io.hpp"
 
 namespace symgrasp::physics {
 
@@ -64,8 +65,12 @@ struct PhysicsOptions {
   /// hand_force_limit, so a hand driven into the table stops there. Defaults 5000, 100, 100.
   double hand_stiffness = 5000.0, hand_damping = 100.0, hand_force_limit = 100.0;
   double object_density = 600.0;     ///< kg/m³ where a body's mass is not given. Default 600 (0.6 g/cm³).
-  int max_contacts = 150;            ///< MuJoCo's nconmax; a full buffer fails the trial. Default 150.
-  int max_constraints = 600;         ///< njmax (mjData grows with its square: 2000 costs 0.2 s a trial). Default 600.
+  /// MuJoCo's nconmax and njmax for the hand and a one-piece object; each further piece adds 4
+  /// contacts and 16 constraint rows (a roll's 24 wedges all stand on the table). A full buffer
+  /// fails the trial. mjData grows with njmax's square (2000 rows cost about 0.2 s a trial).
+  /// Defaults 150 and 600.
+  int max_contacts = 150;
+  int max_constraints = 600;
 
   // The trial (durations in s of simulated time, speeds in m/s).
   double settle_time = 0.2;          ///< the object settles on the table first. Default 0.2.
@@ -104,6 +109,39 @@ struct TrialOutcome {
   /// The TCP's position (world, m) after the same stages.
   std::vector<Vec3> tcp_positions;
 };
+
+/// \brief The exact convex decomposition of a solid of revolution: the (r, z) profile (closed
+/// polygon, r >= 0, inner walls allowed) cut into slabs at its vertices' heights; within a slab the
+/// region is intervals [r_in(z), r_out(z)] with straight ends. An interval on the axis is one
+/// frustum (a `segments`-gon ring at each end); one off the axis is `segments` annular wedges, each
+/// the hull of its 8 corners, exactly the faceted mesh's wall between two meridians
+/// (make_revolved_profile uses the same meridians). The cavity of a cup or the hole of a roll lies
+/// outside every piece.
+/// \param profile (r, z) polygon, metres, either orientation.
+/// \param segments meridians, >= 3 (the procedural mesh's).
+/// \return pieces in the profile's frame (axis z); slabs thinner than 10 µm are skipped.
+std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int segments);
+
+/// Volume (m³) of a piece's convex hull (computed by MuJoCo's mesh compiler).
+double convex_volume(const ConvexPiece& piece);
+
+/// An object as the physics engine sees it, or why it cannot be simulated.
+struct PhysicsModel {
+  std::vector<ConvexPiece> pieces;  ///< object frame; empty when `reason` is set
+  double volume = 0.0;              ///< m³ of the pieces (disjoint: their sum)
+  double mesh_volume = 0.0;         ///< m³ enclosed by the object's mesh
+  std::string reason;               ///< "" when simulated; else why not ("no physics model: ...")
+};
+
+/// \brief The physics model of an object. Procedural solids get their exact decomposition (a solid
+/// of revolution `revolved_pieces` with 24 meridians, within 1.1 % of the volume of a thin wall; a
+/// convex prism itself); any other mesh (a scan) its convex hull,
+/// accepted only when the hull's volume is within `volume_tolerance` of the mesh's: a mug's or a
+/// bowl's hull fills the cavity and is refused ("no physics model").
+/// \param spec the object (its procedural shape, where it has one).
+/// \param mesh the object's mesh in its object frame (as loaded, normalized).
+/// \param volume_tolerance relative volume difference allowed for a hull. Default 0.03.
+PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh, double volume_tolerance = 0.03);
 
 /// \brief Simulates one grasp: the object settles on the table; the hand (GripperGeometry: palm
 /// and two force-limited fingers) starts `pregrasp_distance` back along the approach with the jaws

@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "io/io.hpp"
 #include "physics/physics.hpp"
 
 using namespace symgrasp;
@@ -63,7 +67,85 @@ Pose top_grasp(const Vec3& centre) {
   return T;
 }
 
+const io::ObjectSpec& household(const std::string& name) {
+  static const std::vector<io::ObjectSpec> all =
+      io::load_household_dataset(std::filesystem::path(SYMGRASP_SOURCE_DIR) / "datasets" / "household.yaml");
+  for (const auto& o : all)
+    if (o.name == name) return o;
+  throw std::runtime_error("no household object " + name);
+}
+
+/// The household object as the physics engine sees it, standing at `at`.
+PhysicsScene household_scene(const std::string& name, const Vec3& at, bool exact = true) {
+  io::ObjectSpec spec = household(name);
+  const Mesh mesh = io::build_procedural_mesh(spec);
+  if (!exact) spec.procedural.reset();  // as a scan: its convex hull, if that passes
+  const PhysicsModel model = physics_model(spec, mesh, exact ? 0.03 : 10.0);
+  if (!model.reason.empty()) throw std::runtime_error(model.reason);
+  PhysicsScene s;
+  s.object.pieces = model.pieces;
+  s.object.mass = model.volume * 600.0;
+  s.object.world_T_body.translation() = at;
+  return s;
+}
+
+/// A top grasp across a wall at radius r from the axis at (x0, 0), closing radially along x.
+Pose rim_grasp(const Vec3& axis_foot, double r, double z) {
+  Pose T = Pose::Identity();
+  T.linear().col(2) = -Vec3::UnitZ();
+  T.linear().col(1) = Vec3::UnitX();
+  T.linear().col(0) = Vec3::UnitX().cross(-Vec3::UnitZ());
+  T.translation() = axis_foot + Vec3(r, 0.0, z);
+  return T;
+}
+
 }  // namespace
+
+// The decomposition of a solid of revolution holds the faceted mesh's volume up to the chords of
+// its 24 meridians against the mesh's 96 (a ring loses 1 - sin x / x, x = 2π/n: 1.14 % at 24,
+// 0.07 % at 96; a solid core far less), and the cavity of a cup lies outside it.
+TEST(RevolvedPieces, HoldTheMeshVolumeAndLeaveTheCavityOpen) {
+  for (const std::string name : {"microwave_cup", "toilet_paper_roll", "jam_jar", "bowl"}) {
+    const io::ObjectSpec& spec = household(name);
+    const PhysicsModel model = physics_model(spec, io::build_procedural_mesh(spec));
+    ASSERT_TRUE(model.reason.empty()) << name << ": " << model.reason;
+    EXPECT_LT(model.volume, model.mesh_volume) << name;  // chords lie inside
+    EXPECT_GT(model.volume, (1.0 - 0.0114) * model.mesh_volume) << name;
+    std::printf("%s: %zu pieces, %.2f ml (mesh %.2f ml)\n", name.c_str(), model.pieces.size(), model.volume * 1e6,
+                model.mesh_volume * 1e6);
+  }
+  // As a scan (no procedural shape), a cup's hull fills the cavity: refused.
+  io::ObjectSpec scan = household("microwave_cup");
+  scan.procedural.reset();
+  const PhysicsModel hull = physics_model(scan, io::build_procedural_mesh(household("microwave_cup")));
+  EXPECT_NE(hull.reason.find("no physics model"), std::string::npos);
+  io::ObjectSpec can = household("soup_can");
+  can.procedural.reset();
+  EXPECT_TRUE(physics_model(can, io::build_procedural_mesh(household("soup_can"))).reason.empty());
+}
+
+// The cup grasped on its rim with one finger inside lifts: its cavity is open. Its convex hull
+// (what a decomposition that closes cavities gives) stops the inner finger on the "lid".
+TEST(SimulateGrasp, TheCupGraspedOnItsRimWithAFingerInsideLifts) {
+  const grasp::GripperGeometry gripper;
+  const Vec3 at(0.4, 0.0, 0.0);
+  const Pose grasp = rim_grasp(at, 0.0455, 0.06);  // the wall's middle 1 cm below the rim
+  const TrialOutcome exact = simulate_grasp(household_scene("microwave_cup", at), gripper, grasp, 0.03);
+  EXPECT_TRUE(exact.success) << exact.failure;
+  const TrialOutcome hull = simulate_grasp(household_scene("microwave_cup", at, false), gripper, grasp, 0.03);
+  EXPECT_FALSE(hull.success);
+  std::printf("cup on its rim: exact pieces %s (%.0f ms); hull: %s\n", exact.success ? "lifted" : exact.failure.c_str(),
+              exact.wall_ms, hull.success ? "lifted" : hull.failure.c_str());
+}
+
+// The roll grasped through its wall (one finger in the 40 mm core) lifts likewise.
+TEST(SimulateGrasp, TheRollGraspedThroughItsWallLifts) {
+  const grasp::GripperGeometry gripper;
+  const Vec3 at(0.4, 0.0, 0.0);
+  const TrialOutcome t = simulate_grasp(household_scene("toilet_paper_roll", at), gripper, rim_grasp(at, 0.038, 0.08), 0.05);
+  EXPECT_TRUE(t.success) << t.failure << ", rise " << t.rise << ", width " << t.closed_width << ", pushed "
+                         << t.approach_displacement;
+}
 
 // Two jaws pressing with F each hold a mass m lifted at acceleration a when the friction on both
 // pads, 2 μ F, exceeds m (g + a): μ* = m (g + a) / (2F). A 60 mm cylinder of 0.3 kg at the default
