@@ -3,7 +3,7 @@ symgrasp_module(app
           experiment_dataset.cpp experiment_simulate.cpp experiment_table1.cpp experiment_accuracy.cpp experiment_table2.cpp experiment_captures.cpp
           complete.cpp grasp_command.cpp figures.cpp journal.cpp split_tables.cpp
   PUBLIC symgrasp::core symgrasp::io symgrasp::results symgrasp::report
-  PRIVATE symgrasp::pipeline symgrasp::sim symgrasp::perception symgrasp::eval symgrasp::symmetry symgrasp::superquadric symgrasp::extrusion symgrasp::surface symgrasp::grasp TBB::tbb fmt::fmt spdlog::spdlog)
+  PRIVATE symgrasp::pipeline symgrasp::sim symgrasp::perception symgrasp::eval symgrasp::symmetry symgrasp::superquadric symgrasp::extrusion symgrasp::surface symgrasp::grasp symgrasp::physics TBB::tbb fmt::fmt spdlog::spdlog)
 
 add_executable(bench main.cpp)
 target_link_libraries(bench PRIVATE symgrasp::app CLI11::CLI11 fmt::fmt spdlog::spdlog)

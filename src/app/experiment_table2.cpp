@@ -6,6 +6,7 @@
 // the eq. 4 manipulability search and executes the result with its own calibration error.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -14,6 +15,7 @@
 #include "app/figures.hpp"
 #include "app/sim_config.hpp"
 #include "grasp/grasp.hpp"
+#include "physics/physics.hpp"
 #include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
@@ -22,9 +24,10 @@ namespace {
 using results::TrialRecord;
 
 const std::vector<std::string> kColumns{
-    "object", "paper_object", "location", "method", "trial", "execution", "sigma_scale", "kind", "points",
+    "object", "paper_object", "location", "method", "trial", "execution", "judge", "sigma_scale", "kind", "points",
     "completed_x_mm", "completed_y_mm", "completed_z_mm", "hollow", "completion_status", "completion_reason",
-    "grasps", "seeds", "candidates", "rejected", "success", "failure", "width_mm", "moment_arm_mm", "manipulability_initial",
+    "grasps", "seeds", "candidates", "rejected", "success", "failure", "width_mm", "moment_arm_mm", "mu_closure",
+    "rise_mm", "approach_displacement_mm", "physics_ms", "manipulability_initial",
     "manipulability_final", "search_moves", "completion_ms", "plan_ms", "search_ms"};
 
 /// The paper's Table II (3 trials per object and location): success % and grasp counts.
@@ -55,7 +58,14 @@ struct Table2Settings {
   grasp::SearchOptions search;
   grasp::ExecutionOptions execution;
   double clutter_margin = 0.005;
+  /// How each execution is judged (one row per execution and judge, docs/CONFIG.md): physics (a
+  /// lift on MuJoCo), geometric (the contact rules of grasp::execute_grasp), force-closure (at μ 0.5).
+  std::vector<std::string> judges{"physics", "geometric", "force-closure"};
+  physics::PhysicsOptions physics;
+  double closure_friction = 0.5;  ///< μ at which the force-closure judge counts a success
 };
+
+bool has(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 /// What planning sees of a perceived clutter object: the box of its points in world x-y, from the
 /// table up to its highest point, grown by `margin` (the unseen back is unknown: a box is the
@@ -161,6 +171,22 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
     true_obstacles.clutter.push_back(true_clutter.back().get());
   }
   std::size_t before_ik = plan.grasps.size() + plan.rejected[std::size_t(grasp::Verdict::no_ik)];
+  // The physics judge's world: the true object as its convex pieces (or why it has none), the
+  // clutter as convex hulls, where they stand.
+  physics::PhysicsModel model;
+  physics::PhysicsScene world;
+  if (has(s.judges, "physics")) {
+    model = physics::physics_model(target.spec, target.mesh.mesh);
+    world.object.pieces = model.pieces;
+    world.object.mass = model.volume * s.physics.object_density;
+    world.object.world_T_body = scene.objects[0].world_T_object;
+    for (std::size_t i = 1; i < scene.objects.size(); ++i) {
+      physics::RigidBody b;
+      b.pieces = {physics::ConvexPiece{scene.objects[i].mesh.vertices}};
+      b.world_T_body = scene.objects[i].world_T_object;
+      world.obstacles.push_back(std::move(b));
+    }
+  }
 
   std::vector<TrialRecord> rows;
   std::optional<grasp::Grasp> first_grasp;
@@ -178,9 +204,13 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
       Stopwatch search_clock;
       const auto start = grasp::random_start(plan, arm, s.search, rng);
       if (!start) {
-        r.set("success", 0.0);
-        r.set("failure", before_ik ? "no reachable grasp (no IK)" : "no grasp");
-        rows.push_back(r);
+        for (const auto& judge : s.judges) {
+          TrialRecord j = r;
+          j.set("judge", judge);
+          j.set("success", 0.0);
+          j.set("failure", before_ik ? "no reachable grasp (no IK)" : "no grasp");
+          rows.push_back(j);
+        }
         continue;
       }
       const grasp::Grasp& seed = plan.seeds.at(std::size_t(start->grasp.family));
@@ -190,18 +220,48 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
       r.set("manipulability_initial", found.manipulability_initial);
       r.set("manipulability_final", found.manipulability_final);
       r.set("search_moves", found.moves);
+      // One calibration error per execution, shared by every judge.
       const Pose error = grasp::sample_calibration_error(rng, eo, found.grasp.centre);
-      const grasp::Execution x =
-          grasp::execute_grasp(found.grasp, truth, com, true_obstacles, s.planner.gripper, eo, error);
-      r.set("success", x.success ? 1.0 : 0.0);  // numeric, so that summaries average it
-      if (k == 0 && e == 0) {
-        first_grasp = found.grasp;
-        first_outcome = x.success ? "lifted" : x.failure;
+      for (const auto& judge : s.judges) {
+        TrialRecord j = r;
+        j.set("judge", judge);
+        bool success = false;
+        std::string failure;
+        if (judge == "geometric") {
+          const grasp::Execution x =
+              grasp::execute_grasp(found.grasp, truth, com, true_obstacles, s.planner.gripper, eo, error);
+          success = x.success;
+          failure = x.failure;
+          j.set("width_mm", x.width * 1e3);
+          j.set("moment_arm_mm", x.moment_arm * 1e3);
+        } else if (judge == "force-closure") {  // the contacts only: the approach is not judged
+          const grasp::ForceClosure fc = grasp::force_closure(found.grasp, truth, s.planner.gripper, error);
+          j.set("mu_closure", fc.mu_grid);
+          success = fc.contact && fc.mu_grid <= s.closure_friction + 1e-12;
+          failure = !fc.contact ? "a finger missed the object"
+                    : success   ? ""
+                                : fmt::format("not in force closure at mu {:.1f}", s.closure_friction);
+        } else if (!model.reason.empty()) {  // physics without a model of the object
+          failure = model.reason;
+        } else {
+          const double opening = std::min(s.planner.gripper.max_aperture,
+                                          found.grasp.opening > 0.0 ? found.grasp.opening : s.planner.gripper.max_aperture);
+          const physics::TrialOutcome x =
+              physics::simulate_grasp(world, s.planner.gripper, error * found.grasp.world_T_tcp(), opening, s.physics);
+          success = x.success;
+          failure = x.failure;
+          j.set("rise_mm", x.rise * 1e3);
+          j.set("approach_displacement_mm", x.approach_displacement * 1e3);
+          j.set("physics_ms", x.wall_ms);
+        }
+        j.set("success", success ? 1.0 : 0.0);  // numeric, so that summaries average it
+        j.set("failure", failure);
+        if (k == 0 && e == 0 && judge == s.judges.front()) {
+          first_grasp = found.grasp;
+          first_outcome = fmt::format("{} ({})", success ? "lifted" : failure, judge);
+        }
+        rows.push_back(j);
       }
-      r.set("failure", x.failure);
-      r.set("width_mm", x.width * 1e3);
-      r.set("moment_arm_mm", x.moment_arm * 1e3);
-      rows.push_back(r);
     }
   }
   if (ctx.report() && t.trial == 0) {
@@ -245,7 +305,7 @@ struct CellStats {
 };
 
 CellStats cell_stats(const ExperimentContext& ctx, const std::string& object, const std::string& location,
-                     const std::string& method, double scale) {
+                     const std::string& method, double scale, const std::string& judge) {
   CellStats c;
   double grasps = 0;
   int scenes = 0;
@@ -255,6 +315,7 @@ CellStats cell_stats(const ExperimentContext& ctx, const std::string& object, co
       ++c.failed_rows;
       continue;
     }
+    if (r.text("judge") != judge) continue;
     if (std::abs(r.number("sigma_scale") - scale) > 1e-12) continue;
     ++c.executions;
     c.successes += r.number("success") == 1.0;
@@ -285,31 +346,45 @@ std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
   std::vector<std::vector<std::string>> rows;
   for (const char* what : {"success", "grasps"}) {
     for (const auto& method : s.methods) {
-      std::vector<std::string> ours{what == std::string("success") ? "Success" : "Grasps", method};
+      const bool success_rows = what == std::string("success");
+      // Success: one row per judge; grasps: planned once per scene, the same for every judge.
+      const std::vector<std::string> judges = success_rows ? s.judges : std::vector<std::string>{s.judges.front()};
+      for (const auto& judge : judges) {
+        std::vector<std::string> ours{success_rows ? "Success (" + judge + ")" : "Grasps", method};
+        for (const auto& [o, loc] : cells) {
+          const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, scale, judge);
+          if (success_rows) {
+            if (c.executions) {
+              const auto [lo, hi] = wilson(c.successes, c.executions);
+              ours.push_back(fmt::format("{:.0f} % [{:.0f}–{:.0f}]", 100.0 * c.successes / c.executions, 100 * lo, 100 * hi));
+            } else {
+              ours.push_back(c.failed_rows ? "failed" : "–");
+            }
+          } else {
+            ours.push_back(format_number(c.grasps, 0));
+          }
+        }
+        rows.push_back(ours);
+      }
+      if (s.paper_names.empty()) continue;
       std::vector<std::string> paper{"", method + " (paper)"};
       for (const auto& [o, loc] : cells) {
-        const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, scale);
         const PaperCell* p = paper_cell(o, loc);
-        if (what == std::string("success")) {
-          if (c.executions) {
-            const auto [lo, hi] = wilson(c.successes, c.executions);
-            ours.push_back(fmt::format("{:.0f} % [{:.0f}–{:.0f}]", 100.0 * c.successes / c.executions, 100 * lo, 100 * hi));
-          } else {
-            ours.push_back(c.failed_rows ? "failed" : "–");
-          }
+        if (success_rows)
           paper.push_back(p ? fmt::format("{:.0f} %", method == "extrusion" ? p->extrusion_success : p->superquadric_success) : "–");
-        } else {
-          ours.push_back(format_number(c.grasps, 0));
+        else
           paper.push_back(p ? std::to_string(method == "extrusion" ? p->extrusion_grasps : p->superquadric_grasps) : "–");
-        }
       }
-      rows.push_back(ours);
-      if (!s.paper_names.empty()) rows.push_back(paper);
+      rows.push_back(paper);
     }
   }
   std::string md = fmt::format(
       "# Table II: grasping household objects ({})\n\n"
-      "Success: share of simulated executions that lift the object, with the 95 % Wilson interval "
+      "Success per judge: physics (the true object lifted 10 cm and held 1 s on MuJoCo, hand and fingers "
+      "simulated from the pre-grasp on), geometric (no contact while approaching, both jaws on the object within "
+      "the friction cone, gravity's lever under 15 mm), force-closure (the two contacts where the jaws meet the true "
+      "surface antipodal at μ 0.5; the approach is not judged); the same calibration error for all three. "
+      "Share of executions that succeed, with the 95 % Wilson interval "
       "({} executions per cell, calibration noise σ = {:.1f} mm and {:.1f}°; each execution starts the eq. 4 search "
       "from a random feasible grasp). Grasps: grasps after collision, aperture and IK filtering, planned once per "
       "scene. The paper: 3 trials per object and location on the real robot. Seed {}.\n\n",
@@ -326,13 +401,14 @@ std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
     chart.y_min = 0.0;
     chart.y_max = 100.0;
     for (std::size_t c = 2; c < header.size(); ++c) chart.groups.push_back(header[c]);
-    for (const auto& method : s.methods) {
-      chart.series.push_back(method);
+    for (const auto& method : s.methods)
+      for (const auto& judge : s.judges) {
+      chart.series.push_back(method + ", " + judge);
       std::vector<double> v;
       std::vector<report::Interval> iv;
       std::vector<std::string> labels;
       for (const auto& [o, loc] : cells) {
-        const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, scale);
+        const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, scale, judge);
         const auto [lo, hi] = wilson(c.successes, c.executions);
         v.push_back(c.executions ? 100.0 * c.successes / c.executions : std::nan(""));
         iv.push_back({100 * lo, 100 * hi});
@@ -363,17 +439,21 @@ std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
   // Failure reasons, per method.
   md += "\n## Why executions failed\n\n";
   std::vector<std::vector<std::string>> reasons;
-  for (const auto& method : s.methods) {
-    std::map<std::string, int> count;
-    for (const auto& r : ctx.records)
-      if (r.text("method") == method) {
-        if (r.status != "ok") ++count["trial failed: " + r.reason];
-        else if (!r.text("failure").empty()) ++count[r.text("failure")];
-      }
-    for (const auto& [why, n] : count) reasons.push_back({method, why, std::to_string(n)});
-  }
-  md += results::markdown_table({"method", "failure", "executions"}, reasons);
-  ctx.add_table("Table II", "Why executions failed.", {"method", "failure", "executions"}, reasons);
+  for (const auto& method : s.methods)
+    for (const auto& judge : s.judges) {
+      std::map<std::string, int> count;
+      for (const auto& r : ctx.records)
+        if (r.text("method") == method) {
+          if (r.status != "ok") {
+            if (judge == s.judges.front()) ++count["trial failed: " + r.reason];
+          } else if (r.text("judge") == judge && !r.text("failure").empty()) {
+            ++count[r.text("failure")];
+          }
+        }
+      for (const auto& [why, n] : count) reasons.push_back({method, judge, why, std::to_string(n)});
+    }
+  md += results::markdown_table({"method", "judge", "failure", "executions"}, reasons);
+  ctx.add_table("Table II", "Why executions failed, per judge.", {"method", "judge", "failure", "executions"}, reasons);
 
   if (s.sigma_scales.size() > 1) {
     md += "\n## Success against calibration noise\n\n";
@@ -381,20 +461,22 @@ std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
     for (double k : s.sigma_scales) {
       std::vector<std::string> row{format_number(1e3 * s.execution.sigma_translation * k, 1),
                                    format_number(s.execution.sigma_rotation * k * 180 / M_PI, 1)};
-      for (const auto& method : s.methods) {
-        int n = 0, ok = 0;
-        for (const auto& [o, loc] : cells) {
-          const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, k);
-          n += c.executions;
-          ok += c.successes;
+      for (const auto& method : s.methods)
+        for (const auto& judge : s.judges) {
+          int n = 0, ok = 0;
+          for (const auto& [o, loc] : cells) {
+            const CellStats c = cell_stats(ctx, ctx.objects[o].spec.full_name(), loc, method, k, judge);
+            n += c.executions;
+            ok += c.successes;
+          }
+          const auto [lo, hi] = wilson(ok, n);
+          row.push_back(n ? fmt::format("{:.0f} % [{:.0f}–{:.0f}]", 100.0 * ok / n, 100 * lo, 100 * hi) : "–");
         }
-        const auto [lo, hi] = wilson(ok, n);
-        row.push_back(n ? fmt::format("{:.0f} % [{:.0f}–{:.0f}]", 100.0 * ok / n, 100 * lo, 100 * hi) : "–");
-      }
       sweep.push_back(row);
     }
     std::vector<std::string> h{"σ translation (mm)", "σ rotation (deg)"};
-    for (const auto& m : s.methods) h.push_back(m);
+    for (const auto& m : s.methods)
+      for (const auto& judge : s.judges) h.push_back(m + ", " + judge);
     md += results::markdown_table(h, sweep);
     ctx.add_table("Calibration sweep", "Success against calibration noise, all cells together.", h, sweep);
   }
@@ -420,6 +502,15 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
                                "calibration error and search start", 1, 100000));
   s.clutter_margin = t.number("clutter_margin", s.clutter_margin, "perceived clutter is planned around as its box "
                               "grown by this, m", 0.0, 0.1);
+  s.judges = t.strings("judges", s.judges, "how each execution is judged: physics (a MuJoCo lift), geometric (the "
+                       "contact rules), force-closure (antipodal contacts at mu 0.5); one row per execution and judge");
+  if (s.judges.empty()) t.fail("judges", "expected at least one of physics, geometric, force-closure");
+  for (std::size_t i = 0; i < s.judges.size(); ++i) {
+    if (s.judges[i] != "physics" && s.judges[i] != "geometric" && s.judges[i] != "force-closure")
+      t.fail("judges", "'" + s.judges[i] + "' is not one of physics, geometric, force-closure");
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.judges[j] == s.judges[i]) t.fail("judges", "'" + s.judges[i] + "' appears twice");
+  }
 
   const io::ConfigSection g = config.section("grasp", "the gripper and the grasp planner (docs/CONVENTIONS.md §12)");
   grasp::GripperGeometry& gr = s.planner.gripper;
@@ -476,17 +567,25 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
       }
     });
     for (const auto& method : s.methods) {
-      std::vector<TrialRecord> subset;
+      std::map<std::string, std::vector<TrialRecord>> by_judge;
       for (const auto& r : ctx.records)
         if (r.text("method") == method && std::abs(r.number("sigma_scale") - s.sigma_scales.front()) < 1e-12)
-          subset.push_back(r);
-      for (const char* metric : {"success", "manipulability_final"}) {
-        auto e = results::summarize(subset, method, metric, "mean");
+          by_judge[r.text("judge")].push_back(r);
+      for (const auto& judge : s.judges) {
+        auto e = results::summarize(by_judge[judge], method + "/" + judge, "success", "mean");
         if (e.count) ctx.summaries.push_back(e);
       }
+      // What does not depend on the judge, from the first judge's rows (one per execution).
+      const std::vector<TrialRecord>& subset = by_judge[s.judges.front()];
+      auto e = results::summarize(subset, method, "manipulability_final", "mean");
+      if (e.count) ctx.summaries.push_back(e);
       for (const char* metric : {"grasps", "plan_ms", "completion_ms"}) {
-        auto e = results::summarize(subset, method, metric, "median");
-        if (e.count) ctx.summaries.push_back(e);
+        auto m = results::summarize(subset, method, metric, "median");
+        if (m.count) ctx.summaries.push_back(m);
+      }
+      if (has(s.judges, "physics")) {
+        auto p = results::summarize(by_judge["physics"], method, "physics_ms", "median");
+        if (p.count) ctx.summaries.push_back(p);
       }
     }
     ctx.write_output("table2.csv", results::to_csv(ctx.records, kColumns));

@@ -1,6 +1,8 @@
 // Simulated execution of a planned grasp on the ground-truth object, replacing the paper's
 // physical trials (DESIGN §9): calibration error, approach, closing, friction and lifting.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "grasp/grasp.hpp"
 #include "grasp/grasp_internal.hpp"
@@ -63,6 +65,38 @@ Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const 
   }
   e.success = true;
   return e;
+}
+
+ForceClosure force_closure(const Grasp& planned, const CollisionMesh& truth, const GripperGeometry& gripper,
+                           const Pose& error) {
+  ForceClosure f;
+  const Pose T = error * planned.world_T_tcp();
+  const Vec3 centre = T.translation();
+  const Vec3 closing = T.linear().col(1);
+  const double opening = planned.opening > 0.0 ? planned.opening : gripper.max_aperture;
+  const auto hits = truth.crossings(centre, closing, -0.5 * opening, 0.5 * opening);
+  const LineCrossing* minus = nullptr;
+  const LineCrossing* plus = nullptr;
+  for (const LineCrossing& h : hits) {
+    if (h.t < 0.0 && !minus) minus = &h;
+    if (h.t > 0.0) plus = &h;
+  }
+  if (!minus || !plus) return f;
+  f.contact = true;
+  // Contact i's inward normal −n_i must lie within atan(μ) of the line toward the other contact:
+  // along the closing line, +closing at the − contact and −closing at the + contact.
+  auto needed = [](const Vec3& outward, const Vec3& toward_other) {
+    const double c = std::clamp(-outward.normalized().dot(toward_other), -1.0, 1.0);
+    if (c <= 0.0) return std::numeric_limits<double>::infinity();
+    return std::sqrt(std::max(0.0, 1.0 - c * c)) / c;
+  };
+  f.mu_needed = std::max(needed(minus->normal, closing), needed(plus->normal, -closing));
+  for (int k = 1; k <= 12; ++k)
+    if (0.1 * k + 1e-12 >= f.mu_needed) {
+      f.mu_grid = 0.1 * k;
+      break;
+    }
+  return f;
 }
 
 }  // namespace symgrasp::grasp

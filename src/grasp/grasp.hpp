@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -359,6 +360,24 @@ Pose sample_calibration_error(RandomStream& rng, const ExecutionOptions& options
 Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const Vec3& centre_of_mass,
                         const Obstacles& obstacles, const GripperGeometry& gripper,
                         const ExecutionOptions& options, const Pose& error);
+
+/// Two-contact force closure of an executed grasp on the true surface.
+struct ForceClosure {
+  bool contact = false;  ///< both jaws meet the object on the closing line
+  /// The least friction coefficient at which the two contacts are antipodal within their friction
+  /// cones: max over the contacts of tan(angle between the inward normal and the line to the other
+  /// contact). NaN without contact.
+  double mu_needed = std::numeric_limits<double>::quiet_NaN();
+  /// The smallest μ of the grid {0.1, 0.2, ..., 1.2} (as GraspNet-1Billion scores grasps) at which
+  /// the grasp is in force closure; NaN when none is (or without contact).
+  double mu_grid = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// \brief Force closure of `planned` executed with `error` on the true mesh: the contacts are where
+/// the closing jaws first meet the surface along the closing line (as execute_grasp closes). The
+/// approach is not part of this judge.
+ForceClosure force_closure(const Grasp& planned, const CollisionMesh& truth, const GripperGeometry& gripper,
+                           const Pose& error);
 
 /// The centre of mass of a closed mesh of uniform density (divergence theorem), world frame.
 Vec3 centre_of_mass(const Mesh& mesh);

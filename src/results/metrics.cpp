@@ -74,6 +74,7 @@ const std::vector<MetricInfo>& metric_registry() {
       {"completion_ms", "ms", Better::kLower, true, 0.0, "completion of one perceived object (Table II)"},
       {"plan_ms", "ms", Better::kLower, true, 0.0, "grasp planning on a completion: candidates, families, collisions, IK"},
       {"search_ms", "ms", Better::kLower, true, 0.0, "the eq. 4 manipulability search of one execution"},
+      {"physics_ms", "ms", Better::kLower, true, 0.0, "one physics trial (MuJoCo): compile, settle, approach, close, lift, hold"},
   };
   return registry;
 }

@@ -412,15 +412,17 @@ TEST(Cli, SplitHalvesGoByNameAndTheOracleSeesTheWholeSurface) {
 }
 
 TEST(Cli, TableTwoGivesEveryRowAndExtrusionsFarMoreGrasps) {
-  // benchmarks/table2.yaml as users run it: 4 objects × 3 locations × 2 methods × 20 executions.
+  // benchmarks/table2.yaml as users run it: 4 objects × 3 locations × 2 methods × 20 executions,
+  // each judged three times (physics, geometric, force-closure) on the same calibration error.
   const fs::path d = scratch("table2");
   const BenchRun r = bench("run --config benchmarks/table2.yaml --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const Json doc = Json::parse_file(d / "results.json");
   const auto& records = doc.find("records")->as_array();
-  EXPECT_EQ(records.size(), 480u);
+  EXPECT_EQ(records.size(), 3u * 480u);
   std::size_t ok = 0;
   std::vector<double> grasps[2];
+  std::map<std::string, std::vector<std::string>> judges;  // execution -> its judges
   for (const Json& rec : records) {
     if (rec.find("status")->as_string() != "ok") continue;
     ++ok;
@@ -428,10 +430,16 @@ TEST(Cli, TableTwoGivesEveryRowAndExtrusionsFarMoreGrasps) {
     const double success = rec.find("success")->as_number();
     EXPECT_TRUE(success == 0.0 || success == 1.0);
     EXPECT_EQ(success == 0.0, !rec.find("failure")->as_string().empty());
-    if (rec.find("execution")->as_number() == 0)
+    const std::string judge = rec.find("judge")->as_string();
+    judges[rec.find("object")->as_string() + rec.find("location")->as_string() + rec.find("method")->as_string() +
+           std::to_string(rec.find("execution")->as_number())]
+        .push_back(judge);
+    if (rec.find("execution")->as_number() == 0 && judge == "physics")
       grasps[rec.find("method")->as_string() == "extrusion" ? 0 : 1].push_back(rec.find("grasps")->as_number());
   }
-  EXPECT_GE(ok, 432u);  // at least 90 % of the rows
+  EXPECT_GE(ok, 3u * 432u);  // at least 90 % of the rows
+  for (const auto& [execution, j] : judges)
+    EXPECT_EQ(j, (std::vector<std::string>{"physics", "geometric", "force-closure"})) << execution;
   // Families multiply every valid grasp by the steps about / along the axis (paper §IV, Table II).
   ASSERT_FALSE(grasps[0].empty());
   ASSERT_FALSE(grasps[1].empty());
@@ -439,7 +447,7 @@ TEST(Cli, TableTwoGivesEveryRowAndExtrusionsFarMoreGrasps) {
   std::sort(grasps[1].begin(), grasps[1].end());
   EXPECT_GT(grasps[0][grasps[0].size() / 2], 10 * std::max(1.0, grasps[1][grasps[1].size() / 2]));
   const std::string md = read(d / "table2.md");
-  EXPECT_NE(md.find("Table II"), std::string::npos);
+  EXPECT_NE(md.find("Success (physics)"), std::string::npos);
   EXPECT_NE(md.find("(paper)"), std::string::npos);
 }
 
@@ -491,7 +499,7 @@ TEST(Cli, ReportOffWritesNoFiguresAndNoPage) {
   EXPECT_FALSE(fs::exists(off / "figures"));
   // Rendering changes nothing else: the tables are the same.
   const auto untimed = [](const std::string& csv) {
-    return csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms");
+    return csv_without(csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms"), "physics_ms");
   };
   EXPECT_EQ(untimed(read(on / "table2.csv")), untimed(read(off / "table2.csv")));
 }
@@ -588,7 +596,7 @@ TEST(Cli, ShardsMergeToTheSingleRun) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(whole_rows, untimed_records(merged / "results.json"));
   const auto untimed = [](const std::string& csv) {
-    return csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms");
+    return csv_without(csv_without(csv_without(csv_without(csv, "plan_ms"), "completion_ms"), "search_ms"), "physics_ms");
   };
   EXPECT_EQ(untimed(read(whole / "table2.csv")), untimed(read(merged / "table2.csv")));
   EXPECT_EQ(read(whole / "table2.md"), read(merged / "table2.md"));

@@ -87,5 +87,35 @@ TEST(Execution, CalibrationErrorHasTheConfiguredSpread) {
   EXPECT_TRUE(sample_calibration_error(a, o, about).isApprox(sample_calibration_error(b, o, about)));
 }
 
+// Force closure on a box: closing square to its faces needs no friction (the grid's 0.1); turned by
+// θ about the approach axis, the closing line meets both faces θ off their normals, so the two
+// contacts need μ = tan θ: 20° gives 0.364, in closure from the grid's 0.4 on.
+TEST(ForceClosure, AClosingLineTurnedByThetaNeedsTanTheta) {
+  const Mesh box = make_extruded_polygon({{-0.025, -0.1}, {0.025, -0.1}, {0.025, 0.1}, {-0.025, 0.1}}, 0.1);
+  const CollisionMesh truth(box);
+  Grasp g;
+  g.centre = Vec3(0.0, 0.0, 0.05);
+  g.approach = -Vec3::UnitZ();
+  g.closing = Vec3::UnitX();
+  g.opening = 0.07;
+  const ForceClosure square = force_closure(g, truth, GripperGeometry{}, Pose::Identity());
+  ASSERT_TRUE(square.contact);
+  EXPECT_NEAR(square.mu_needed, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(square.mu_grid, 0.1);
+  const double theta = 20.0 * M_PI / 180.0;
+  g.closing = Vec3(std::cos(theta), std::sin(theta), 0.0);
+  const ForceClosure turned = force_closure(g, truth, GripperGeometry{}, Pose::Identity());
+  ASSERT_TRUE(turned.contact);
+  EXPECT_NEAR(turned.mu_needed, std::tan(theta), 1e-9);
+  EXPECT_DOUBLE_EQ(turned.mu_grid, 0.4);
+  // Beyond the grid (a 60° turn needs 1.73) or beside the object: no closure.
+  g.closing = Vec3(std::cos(1.05), std::sin(1.05), 0.0);
+  g.opening = 0.2;
+  EXPECT_TRUE(std::isnan(force_closure(g, truth, GripperGeometry{}, Pose::Identity()).mu_grid));
+  Pose away = Pose::Identity();
+  away.translation() = Vec3(0.0, 0.0, 0.2);
+  EXPECT_FALSE(force_closure(g, truth, GripperGeometry{}, away).contact);
+}
+
 }  // namespace
 }  // namespace symgrasp::grasp
