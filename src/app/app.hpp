@@ -235,6 +235,10 @@ struct GraspOptions {
   double opening_margin = 0.010;          ///< m, the jaws open to width + this
   std::uint64_t seed = 1;
   fs::path out;                           ///< folder for grasps.json
+  /// none | physics | geometric | force-closure | all: execute the first `executions` grasps
+  /// (without calibration error) and judge each (Table II's judges).
+  std::string judge = "none";
+  int executions = 5;
 };
 
 /// `bench grasp`: 0 ok, 1 internal error, 2 bad input.

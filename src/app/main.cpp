@@ -111,6 +111,11 @@ int main(int argc, char** argv) {
   grasp_cmd->add_option("--arm", arm, "filter by the LWA3's IK and run the eq. 4 search: on | off")->check(CLI::IsMember({"on", "off"}));
   grasp_cmd->add_option("--margin", grasp.opening_margin, "jaw opening margin over the width, m")->check(CLI::Range(0.0, 0.2));
   grasp_cmd->add_option("--seed", grasp_seed, "seed of the site sampling and the search start")->check(CLI::NonNegativeNumber);
+  grasp_cmd->add_option("--judge", grasp.judge, "execute grasps on the mesh (no calibration error) and judge them: "
+                                               "none | physics | geometric | force-closure | all")
+      ->check(CLI::IsMember({"none", "physics", "geometric", "force-closure", "all"}));
+  grasp_cmd->add_option("--executions", grasp.executions, "grasps executed with --judge (the plan's first ones)")
+      ->check(CLI::Range(1, 10000));
   grasp_cmd->add_option("-o,--out", grasp.out, "output folder")->required();
 
   app::MergeOptions merge;

@@ -485,6 +485,21 @@ TEST(Cli, GraspAMeshFromAFile) {
   // Bad input: an unknown family is exit 2.
   const BenchRun bad = bench("grasp --mesh " + mesh.string() + " --family spiral --out " + d.string());
   EXPECT_EQ(bad.code, 2) << bad.output;
+  // --judge all: each of the first grasps executed exactly (no calibration error) and judged three
+  // ways. A solid cylinder's hull is the cylinder: the physics judge has its model; the planner kept
+  // only grasps whose contact normals lie within the μ = 0.5 cones about the closing line on this
+  // very mesh, so force closure holds at 0.5 or less, and the 0.14 kg cylinder rises in the jaws.
+  const BenchRun judged = bench("grasp --mesh " + mesh.string() + " --units mm --location C3 --judge all --executions 2 --out " +
+                                (d / "judged").string());
+  ASSERT_EQ(judged.code, 0) << judged.output;
+  const Json jd = Json::parse_file(d / "judged" / "grasps.json");
+  const auto& executions = jd.find("executions")->as_array();
+  ASSERT_EQ(executions.size(), 6u);
+  for (const Json& e : executions) {
+    const std::string judge = e.find("judge")->as_string();
+    EXPECT_TRUE(e.find("success")->as_bool()) << judge << ": " << e.find("failure")->as_string();
+    if (judge == "force-closure") EXPECT_LE(e.find("mu_closure")->as_number(), 0.5 + 1e-12);
+  }
 }
 
 TEST(Cli, ReportOffWritesNoFiguresAndNoPage) {
