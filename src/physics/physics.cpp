@@ -22,6 +22,8 @@ namespace symgrasp::physics {
 namespace {
 
 constexpr double kGravity = 9.81;
+constexpr double kPadRadius = 0.005;  // m, the spherical pad on each finger's inner face
+constexpr double kPadRelief = 0.001;  // m it stands proud of the face
 
 /// A MuJoCo error (its handler must not return): thrown through MuJoCo's C frames, which Debian
 /// builds with unwind tables.
@@ -175,14 +177,21 @@ std::string scene_mjcf(const PhysicsScene& scene, const grasp::GripperGeometry& 
                    number(palm_zc), number(o.hand_mass));
   for (int f = 0; f < 2; ++f) {
     const double side = f == 0 ? -1.0 : 1.0;  // finger 0 on −y, finger 1 on +y
+    // The finger a box (it pushes what it meets on the way); its pad a sphere at the grasp centre's
+    // height standing kPadRelief proud of the inner face, so that a squeezed face is touched at one
+    // point whose torsional friction is the documented one (a box pad's patch of contacts would
+    // resist turning with its sliding friction instead).
+    const double pad_y = -side * (0.5 * g.finger_thickness + kPadRelief - kPadRadius);  // in the finger body
     x += fmt::format("        <body name=\"finger_{0}\" pos=\"0 {1} {2}\">\n"
                      "          <joint name=\"finger_{0}\" type=\"slide\" axis=\"0 {3} 0\" limited=\"true\" range=\"0 {4}\" "
                      "armature=\"{5}\" damping=\"{6}\"/>\n"
-                     "          <geom name=\"pad_{0}\" type=\"box\" size=\"{7} {8} {9}\" mass=\"{10}\" condim=\"4\"/>\n"
+                     "          <geom name=\"finger_box_{0}\" type=\"box\" size=\"{7} {8} {9}\" mass=\"{10}\"/>\n"
+                     "          <geom name=\"pad_{0}\" type=\"sphere\" size=\"{11}\" pos=\"0 {12} {13}\" mass=\"0.001\" condim=\"4\"/>\n"
                      "        </body>\n",
                      f, number(side * (0.5 * opening + 0.5 * g.finger_thickness)), number(finger_zc), number(-side),
                      number(0.5 * opening), number(o.finger_armature), number(o.finger_damping), number(0.5 * g.finger_width),
-                     number(0.5 * g.finger_thickness), number(0.5 * g.finger_length), number(o.finger_mass));
+                     number(0.5 * g.finger_thickness), number(0.5 * g.finger_length), number(o.finger_mass),
+                     number(kPadRadius), number(pad_y), number(-finger_zc));
   }
   x += "      </body>\n    </body>\n  </worldbody>\n  <actuator>\n";
   for (const char* axis : {"x", "y", "z"})
@@ -279,10 +288,11 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
         }
       }
     };
-    auto finger_touches = [&](int f) {
+    auto finger_touches = [&](int f) {  // the pad or the finger itself on the object
+      const int finger = m->geom_bodyid[pad[f]];
       for (int c = 0; c < d->ncon; ++c) {
         const int a = d->contact[c].geom1, b = d->contact[c].geom2;
-        if ((a == pad[f] && is_object(b)) || (b == pad[f] && is_object(a))) return true;
+        if ((m->geom_bodyid[a] == finger && is_object(b)) || (m->geom_bodyid[b] == finger && is_object(a))) return true;
       }
       return false;
     };

@@ -52,7 +52,10 @@ struct PhysicsOptions {
   double friction = 0.5;
   /// Torsional friction of the pads (m: the torque about the contact normal is at most this × the
   /// normal force). For a soft finger pressing a patch of radius a with uniform pressure it is
-  /// (2/3) μ a; a = 6 mm with μ = 0.5 gives 0.002. Default 0.002. Pad contacts use condim 4.
+  /// (2/3) μ a; a = 6 mm with μ = 0.5 gives 0.002. Default 0.002. Each pad is a 5 mm sphere standing
+  /// 1 mm proud of its finger's inner face at the grasp centre's height, so a squeezed face is
+  /// touched at one point with this torsional friction (condim 4); two pads hold 2 × this × the
+  /// finger force about the contact axis (0.16 N·m).
   double torsional_friction = 0.002;
   double finger_force = 40.0;        ///< N, force limit of each finger's position actuator. Default 40.
   double finger_armature = 0.5;      ///< kg, on each finger slide. Default 0.5.
@@ -144,7 +147,7 @@ struct PhysicsModel {
 PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh, double volume_tolerance = 0.03);
 
 /// \brief Simulates one grasp: the object settles on the table; the hand (GripperGeometry: palm
-/// and two force-limited fingers) starts `pregrasp_distance` back along the approach with the jaws
+/// and two force-limited fingers, each with a spherical pad) starts `pregrasp_distance` back along the approach with the jaws
 /// at `opening`, moves to `world_T_tcp` at approach_speed, closes until both fingers stall, lifts
 /// by lift_height at lift_speed and holds for hold_time. Success: the object rose at least
 /// success_rise and both fingers touch it at the end. Deterministic: the same inputs give the same

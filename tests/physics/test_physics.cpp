@@ -240,3 +240,26 @@ TEST(SimulateGrasp, RefusesBadInput) {
   EXPECT_FALSE(t.success);
   EXPECT_EQ(t.failure.rfind("simulation: ", 0), 0u) << t.failure;
 }
+
+// Torsion: two pads pressing with F resist a torque about their contact axis of at most 2 γ F
+// (γ the torsional coefficient). A 0.3 kg, 30 cm bar grasped across its width from above with the
+// contact axis d from its centre of mass feels m g d. At half the capacity it is lifted (the soft
+// contacts let it sag about 11°); at twice it, it turns in the jaws, past 20°.
+TEST(SimulateGrasp, ABarHeldOffItsCentreTurnsInTheJawsPastTheTorsionalCapacity) {
+  const double mass = 0.3;
+  PhysicsOptions o;
+  const double capacity = 2.0 * o.torsional_friction * o.finger_force;
+  const grasp::GripperGeometry gripper;
+  TrialOutcome t[2];
+  const double shares[2] = {0.5, 2.0};
+  for (int k = 0; k < 2; ++k) {
+    const double d = shares[k] * capacity / (mass * kG);
+    const PhysicsScene scene = one_object(box(0.30, 0.03, 0.04), mass, Vec3(0.4, 0.0, 0.0));
+    t[k] = simulate_grasp(scene, gripper, top_grasp(Vec3(0.4 + d, 0.0, 0.03)), 0.05, o);
+    std::printf("offset %.1f mm (%.1f x capacity): %s, tilt %.1f deg, rise %.1f mm\n", d * 1e3, shares[k],
+                t[k].success ? "lifted" : t[k].failure.c_str(), t[k].tilt_deg, t[k].rise * 1e3);
+  }
+  EXPECT_TRUE(t[0].success) << t[0].failure;
+  EXPECT_GT(t[1].tilt_deg, 20.0);
+  EXPECT_LT(t[0].tilt_deg, t[1].tilt_deg);
+}
