@@ -1,7 +1,8 @@
 # The paper's Table II: four embedded stand-ins for the paper's creamer, Dove soap, roll and
 # "micro" cup at B4, C3 and C4 among clutter; completed by extrusions and by symmetry +
 # superquadric, grasps planned for the LWA3, 20 simulated executions per cell with calibration
-# noise (σ = 5 mm, 2°). 24 cells, 480 execution rows.
+# noise (σ = 5 mm, 2°), each judged three ways (physics, geometric, force-closure). 24 cells,
+# 480 executions, 1440 rows.
 name: table2
 experiment: table2
 seed: 1

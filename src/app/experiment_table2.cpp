@@ -190,6 +190,7 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
 
   std::vector<TrialRecord> rows;
   std::optional<grasp::Grasp> first_grasp;
+  std::optional<physics::TrialOutcome> first_physics;  // the first execution's physics trial, for its figure
   std::string first_outcome = before_ik ? "no reachable grasp (no IK)" : "no grasp";
   const RandomStream executions = ctx.stream(t, "execution");
   for (std::size_t k = 0; k < s.sigma_scales.size(); ++k) {
@@ -253,6 +254,7 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
           j.set("rise_mm", x.rise * 1e3);
           j.set("approach_displacement_mm", x.approach_displacement * 1e3);
           j.set("physics_ms", x.wall_ms);
+          if (k == 0 && e == 0) first_physics = x;
         }
         j.set("success", success ? 1.0 : 0.0);  // numeric, so that summaries average it
         j.set("failure", failure);
@@ -263,6 +265,29 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
         rows.push_back(j);
       }
     }
+  }
+  if (ctx.report() && t.trial == 0 && first_physics && first_physics->frames.size() >= 4) {
+    // The first execution on the physics engine: approached, closed, lifted.
+    std::vector<Image<report::Rgb>> panels;
+    for (std::size_t stage : {std::size_t(1), std::size_t(2), std::size_t(3)}) {
+      const physics::TrialOutcome::Frame& fr = first_physics->frames[stage];
+      SceneFigure f;
+      f.focus = Vec3(location.xy.x(), location.xy.y(), 0.5 * bounding_box(truth_mesh.vertices).extents().z() + 0.04);
+      f.radius = 0.5 * bounding_box(truth_mesh.vertices).extents().maxCoeff() + 0.1;
+      f.width = 640;
+      f.height = 480;
+      for (std::size_t i = 1; i < scene.objects.size(); ++i)
+        f.meshes.emplace_back(transformed(scene.objects[i].mesh, scene.objects[i].world_T_object), colours::clutter);
+      f.meshes.emplace_back(transformed(target.mesh.mesh, fr.world_T_object), colours::truth);
+      for (const auto& b : grasp::gripper_boxes(s.planner.gripper, fr.world_T_tcp, std::max(0.0, fr.opening)))
+        f.boxes.push_back({{b.world_T_box, b.half_extents}, colours::gripper});
+      panels.push_back(render_scene(f));
+    }
+    ctx.add_figure("Physics trials", report::side_by_side(panels),
+                   fmt::format("table2_{}_{}_{}_physics.png", target.spec.file_stem(), t.location, method),
+                   fmt::format("{} at {}, {}: the first execution on MuJoCo, approached, closed and lifted: {}",
+                               target.spec.name, t.location, method,
+                               first_physics->success ? "lifted" : first_physics->failure));
   }
   if (ctx.report() && t.trial == 0) {
     // The scene as planned: completion over the truth, what was seen, the grasps, the one executed.
@@ -548,6 +573,16 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
   s.execution.sigma_rotation = x.number("sigma_rotation_deg", 2.0, "calibration error about a random axis, deg", 0.0, 90.0) * M_PI / 180;
   s.execution.max_moment_arm = x.number("max_moment_arm", s.execution.max_moment_arm,
                                         "gravity's lever about the contact axis before the object pivots out, m", 0.0, 1.0);
+  // The physics judge's parameters are fixed from physical values and the known-answer tests
+  // (physics::PhysicsOptions); these keys exist for sensitivity studies, not for tuning Table II.
+  const io::ConfigSection ph = config.section("physics", "the physics judge (sensitivity studies; defaults fixed)");
+  s.physics.friction = ph.number("friction", s.physics.friction, "sliding friction of every contact", 0.01, 5.0);
+  s.physics.torsional_friction = ph.number("torsional_friction", s.physics.torsional_friction,
+                                           "torsional friction of the pads, m", 0.0, 0.05);
+  s.physics.finger_force = ph.number("finger_force", s.physics.finger_force, "force limit of each finger, N", 1.0, 1000.0);
+  s.physics.timestep = ph.number("timestep", s.physics.timestep, "simulation time step, s", 1e-4, 0.01);
+  s.physics.object_density = ph.number("object_density", s.physics.object_density,
+                                       "density of the object where its mass is not known, kg/m^3", 10.0, 20000.0);
   s.sigma_scales = x.numbers("sigma_scales", {1.0}, "calibration noise multipliers (a sweep: one row set per value)");
   if (s.sigma_scales.empty()) x.fail("sigma_scales", "expected at least one value");
   for (double k : s.sigma_scales)

@@ -299,9 +299,19 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
     auto object_position = [&]() { return Vec3(d->xpos[3 * object], d->xpos[3 * object + 1], d->xpos[3 * object + 2]); };
     const int tcp = mj_name2id(m.get(), mjOBJ_BODY, "tcp");
     auto tcp_position = [&]() { return Vec3(d->xpos[3 * tcp], d->xpos[3 * tcp + 1], d->xpos[3 * tcp + 2]); };
+    auto pose_of = [&](int body) {
+      Pose T = Pose::Identity();
+      const mjtNum* R = d->xmat + 9 * body;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) T.linear()(r, c) = R[3 * r + c];
+      T.translation() = Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+      return T;
+    };
     auto record = [&]() {
       out.object_positions.push_back(object_position());
       out.tcp_positions.push_back(tcp_position());
+      out.frames.push_back({pose_of(object), pose_of(tcp),
+                            opening - d->qpos[m->jnt_qposadr[jnt_finger[0]]] - d->qpos[m->jnt_qposadr[jnt_finger[1]]]});
     };
     auto object_up = [&]() {  // the object frame's z axis in the world (xmat row-major)
       const mjtNum* R = d->xmat + 9 * object;

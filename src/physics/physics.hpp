@@ -111,6 +111,15 @@ struct TrialOutcome {
   std::vector<Vec3> object_positions;
   /// The TCP's position (world, m) after the same stages.
   std::vector<Vec3> tcp_positions;
+  /// The scene after the same stages, for figures: the object's pose (its body frame, as
+  /// PhysicsScene::object.world_T_body), the TCP's pose and the distance between the fingers'
+  /// inner faces.
+  struct Frame {
+    Pose world_T_object = Pose::Identity();
+    Pose world_T_tcp = Pose::Identity();
+    double opening = 0.0;
+  };
+  std::vector<Frame> frames;
 };
 
 /// \brief The exact convex decomposition of a solid of revolution: the (r, z) profile (closed
