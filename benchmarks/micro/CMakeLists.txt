@@ -33,3 +33,9 @@ set_target_properties(bench_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_
 add_executable(bench_grasp bench_grasp.cpp)
 target_link_libraries(bench_grasp PRIVATE benchmark::benchmark symgrasp::grasp)
 set_target_properties(bench_grasp PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# One physics trial (MuJoCo) of Table II's physics judge, on household objects.
+add_executable(bench_physics bench_physics.cpp)
+target_link_libraries(bench_physics PRIVATE benchmark::benchmark symgrasp::physics symgrasp::io)
+target_compile_definitions(bench_physics PRIVATE SYMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_physics PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -7,6 +7,7 @@
 
 #include "app/app.hpp"
 #include "app/experiments.hpp"
+#include "physics/physics.hpp"
 
 namespace symgrasp::app {
 namespace {
@@ -18,7 +19,8 @@ const std::vector<std::string> kColumns{
     "object", "location", "trial", "dataset", "category", "shape", "vertices", "faces", "welded_vertices",
     "extent_x_mm", "extent_y_mm", "extent_z_mm", "extent_error_mm", "area_cm2", "area_analytic_cm2",
     "area_error_pct", "volume_ml", "volume_analytic_ml", "volume_error_pct", "watertight", "oriented",
-    "euler_characteristic", "hollow", "graspable_width_mm", "min_width_mm", "load_ms", "warnings"};
+    "euler_characteristic", "hollow", "graspable_width_mm", "min_width_mm", "physics_pieces", "physics_volume_ml",
+    "physics_volume_error_pct", "physics_model", "load_ms", "warnings"};
 
 double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -52,6 +54,16 @@ TrialRecord measure(const LoadedObject& o, int width_directions) {
   const double min_width = min_horizontal_width(m, width_directions);
   r.set("graspable_width_mm", t.graspable_width * 1e3);
   r.set("min_width_mm", min_width * 1e3);
+  // What the physics judge of Table II simulates: the object's convex pieces, against its mesh.
+  try {
+    const physics::PhysicsModel pm = physics::physics_model(o.spec, m);
+    r.set("physics_pieces", pm.reason.empty() ? double(pm.pieces.size()) : 0.0);
+    r.set("physics_volume_ml", pm.volume * 1e6);
+    r.set("physics_volume_error_pct", pm.mesh_volume > 0 ? (pm.volume - pm.mesh_volume) / pm.mesh_volume * 100 : nan());
+    r.set("physics_model", pm.reason.empty() ? "ok" : pm.reason);
+  } catch (const std::exception& e) {
+    r.set("physics_model", std::string("no physics model: ") + e.what());
+  }
   r.set("load_ms", o.load_ms);
   if (!o.mesh.warnings.empty()) {
     std::string w;

@@ -258,6 +258,10 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
         }
         j.set("success", success ? 1.0 : 0.0);  // numeric, so that summaries average it
         j.set("failure", failure);
+        if (failure.rfind("simulation: ", 0) == 0) {  // a MuJoCo error or warning: the trial is void
+          j.status = "failed";
+          j.reason = failure;
+        }
         if (k == 0 && e == 0 && judge == s.judges.front()) {
           first_grasp = found.grasp;
           first_outcome = fmt::format("{} ({})", success ? "lifted" : failure, judge);

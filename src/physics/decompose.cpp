@@ -13,6 +13,7 @@ namespace symgrasp::physics {
 namespace {
 
 constexpr int kWallSegments = 24;
+constexpr double kMinThickness = 0.0003;  // m: thinner slabs are slivers the physics engine cannot hull
 
 /// r of the edge a-b at height z (a.y() != b.y()).
 double r_at(const Vec2& a, const Vec2& b, double z) { return a.x() + (b.x() - a.x()) * (z - a.y()) / (b.y() - a.y()); }
@@ -54,9 +55,20 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
       piece.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
     }
   };
+  // The solid on the axis is kept as runs of consecutive slabs whose outer radius is concave in z
+  // (a convex solid: one piece, the hull of its rings): a spheroid is one piece, not dozens of
+  // slivers. `run` holds the (r, z) of the current run's rings.
+  std::vector<Vec2> run;
+  auto flush = [&]() {
+    if (run.size() >= 2) {
+      ConvexPiece p;
+      for (const Vec2& q : run) ring(p, q.x(), q.y());
+      if (p.vertices.size() >= 4) pieces.push_back(std::move(p));
+    }
+    run.clear();
+  };
   for (std::size_t k = 0; k + 1 < heights.size(); ++k) {
     const double za = heights[k], zb = heights[k + 1], zm = 0.5 * (za + zb);
-    if (zb - za < 1e-5) continue;
     // Edges crossing the slab's middle, by their r there: consecutive pairs bound the region.
     struct Crossing {
       double r_mid, r_a, r_b;
@@ -69,17 +81,29 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
       crossings.push_back({r_at(a, b, zm), r_at(a, b, za), r_at(a, b, zb)});
     }
     std::sort(crossings.begin(), crossings.end(), [](const Crossing& x, const Crossing& y) { return x.r_mid < y.r_mid; });
+    bool on_axis = false;
     for (std::size_t c = 0; c + 1 < crossings.size(); c += 2) {
       const Crossing& in = crossings[c];
       const Crossing& out = crossings[c + 1];
       const double in_a = std::max(0.0, in.r_a), in_b = std::max(0.0, in.r_b);
-      if (in_a < 1e-9 && in_b < 1e-9) {  // on the axis: one frustum
-        ConvexPiece p;
-        ring(p, out.r_a, za);
-        ring(p, out.r_b, zb);
-        if (p.vertices.size() >= 4) pieces.push_back(std::move(p));
+      if (in_a < 1e-9 && in_b < 1e-9) {  // on the axis: continue the convex run, or start one
+        on_axis = true;
+        const Vec2 a(out.r_a, za), b(out.r_b, zb);
+        const bool continues = run.size() >= 2 && std::abs(run.back().y() - za) < 1e-12 &&
+                               std::abs(run.back().x() - a.x()) < 1e-9;
+        if (continues) {
+          const Vec2 p0 = run[run.size() - 2], p1 = run.back();
+          const double slope_before = (p1.x() - p0.x()) / (p1.y() - p0.y()), slope_after = (b.x() - a.x()) / (b.y() - a.y());
+          if (slope_after <= slope_before + 1e-9) {
+            run.push_back(b);
+            continue;
+          }
+        }
+        flush();
+        run = {a, b};
         continue;
       }
+      if (zb - za < kMinThickness) continue;  // a wall sliver thinner than a wedge can be
       for (int j = 0; j < segments; ++j) {  // off the axis: annular wedges between meridians
         ConvexPiece p;
         for (int side : {j, (j + 1) % segments}) {
@@ -90,7 +114,17 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
         pieces.push_back(std::move(p));
       }
     }
+    if (!on_axis) flush();
   }
+  flush();
+  // A run thinner than kMinThickness (a lid's rim) would be flat: dropped.
+  pieces.erase(std::remove_if(pieces.begin(), pieces.end(),
+                              [](const ConvexPiece& p) {
+                                double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+                                for (const Vec3& v : p.vertices) lo = std::min(lo, v.z()), hi = std::max(hi, v.z());
+                                return hi - lo < kMinThickness;
+                              }),
+               pieces.end());
   return pieces;
 }
 

@@ -124,14 +124,15 @@ struct TrialOutcome {
 
 /// \brief The exact convex decomposition of a solid of revolution: the (r, z) profile (closed
 /// polygon, r >= 0, inner walls allowed) cut into slabs at its vertices' heights; within a slab the
-/// region is intervals [r_in(z), r_out(z)] with straight ends. An interval on the axis is one
-/// frustum (a `segments`-gon ring at each end); one off the axis is `segments` annular wedges, each
-/// the hull of its 8 corners, exactly the faceted mesh's wall between two meridians
-/// (make_revolved_profile uses the same meridians). The cavity of a cup or the hole of a roll lies
-/// outside every piece.
+/// region is intervals [r_in(z), r_out(z)] with straight ends. Intervals on the axis form runs of
+/// consecutive slabs whose outer radius is concave in z, each run one convex piece (the hull of its
+/// `segments`-gon rings: a spheroid is one piece); an interval off the axis is `segments` annular
+/// wedges, each the hull of its 8 corners, exactly a faceted mesh's wall between two meridians.
+/// The cavity of a cup or the hole of a roll lies outside every piece. Slabs thinner than 0.3 mm
+/// are dropped (the engine cannot hull such slivers).
 /// \param profile (r, z) polygon, metres, either orientation.
 /// \param segments meridians, >= 3 (the procedural mesh's).
-/// \return pieces in the profile's frame (axis z); slabs thinner than 10 µm are skipped.
+/// \return pieces in the profile's frame (axis z).
 std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int segments);
 
 /// Volume (m³) of a piece's convex hull (computed by MuJoCo's mesh compiler).

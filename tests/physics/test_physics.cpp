@@ -103,9 +103,10 @@ Pose rim_grasp(const Vec3& axis_foot, double r, double z) {
 
 // The decomposition of a solid of revolution holds the faceted mesh's volume up to the chords of
 // its 24 meridians against the mesh's 96 (a ring loses 1 - sin x / x, x = 2π/n: 1.14 % at 24,
-// 0.07 % at 96; a solid core far less), and the cavity of a cup lies outside it.
+// 0.07 % at 96; a solid core the same), and the cavity of a cup lies outside it. A convex solid (the
+// apple, a spheroid) is one piece.
 TEST(RevolvedPieces, HoldTheMeshVolumeAndLeaveTheCavityOpen) {
-  for (const std::string name : {"microwave_cup", "toilet_paper_roll", "jam_jar", "bowl"}) {
+  for (const std::string name : {"microwave_cup", "toilet_paper_roll", "jam_jar", "bowl", "apple", "soda_can"}) {
     const io::ObjectSpec& spec = household(name);
     const PhysicsModel model = physics_model(spec, io::build_procedural_mesh(spec));
     ASSERT_TRUE(model.reason.empty()) << name << ": " << model.reason;
@@ -114,6 +115,7 @@ TEST(RevolvedPieces, HoldTheMeshVolumeAndLeaveTheCavityOpen) {
     std::printf("%s: %zu pieces, %.2f ml (mesh %.2f ml)\n", name.c_str(), model.pieces.size(), model.volume * 1e6,
                 model.mesh_volume * 1e6);
   }
+  EXPECT_EQ(physics_model(household("apple"), io::build_procedural_mesh(household("apple"))).pieces.size(), 1u);
   // As a scan (no procedural shape), a cup's hull fills the cavity: refused.
   io::ObjectSpec scan = household("microwave_cup");
   scan.procedural.reset();
