@@ -20,7 +20,7 @@ const std::vector<std::string> kColumns{
     "extent_x_mm", "extent_y_mm", "extent_z_mm", "extent_error_mm", "area_cm2", "area_analytic_cm2",
     "area_error_pct", "volume_ml", "volume_analytic_ml", "volume_error_pct", "watertight", "oriented",
     "euler_characteristic", "hollow", "graspable_width_mm", "min_width_mm", "physics_pieces", "physics_volume_ml",
-    "physics_volume_error_pct", "physics_model", "load_ms", "warnings"};
+    "physics_volume_error_pct", "physics_union_error_pct", "physics_boundary_p95_mm", "physics_probes", "physics_model", "load_ms", "warnings"};
 
 double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -60,6 +60,9 @@ TrialRecord measure(const LoadedObject& o, int width_directions) {
     r.set("physics_pieces", pm.reason.empty() ? double(pm.pieces.size()) : 0.0);
     r.set("physics_volume_ml", pm.volume * 1e6);
     r.set("physics_volume_error_pct", pm.mesh_volume > 0 ? (pm.volume - pm.mesh_volume) / pm.mesh_volume * 100 : nan());
+    r.set("physics_union_error_pct", pm.quality.volume_error * 100);  // Monte Carlo over the pieces
+    r.set("physics_boundary_p95_mm", pm.quality.boundary_p95 * 1e3);
+    r.set("physics_probes", fmt::format("{} ({})", pm.quality.probes.size(), pm.quality.probes_outside ? "outside" : "inside a piece"));
     r.set("physics_model", pm.reason.empty() ? "ok" : pm.reason);
   } catch (const std::exception& e) {
     r.set("physics_model", std::string("no physics model: ") + e.what());

@@ -2,4 +2,4 @@
 symgrasp_module(physics
   SOURCES physics.cpp decompose.cpp
   PUBLIC symgrasp::core symgrasp::grasp symgrasp::io
-  PRIVATE mujoco::mujoco fmt::fmt)
+  PRIVATE symgrasp::eval mujoco::mujoco fmt::fmt)

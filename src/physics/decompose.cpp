@@ -7,12 +7,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "eval/eval.hpp"
 #include "physics/physics.hpp"
 
 namespace symgrasp::physics {
 namespace {
 
 constexpr int kWallSegments = 24;
+constexpr std::size_t kMaxHullVertices = 200000;  // the YCB scans have 8 000; a 2-million-face file is refused
 constexpr double kMinThickness = 0.0003;  // m: thinner slabs are slivers the physics engine cannot hull
 
 /// r of the edge a-b at height z (a.y() != b.y()).
@@ -128,7 +130,115 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
   return pieces;
 }
 
-PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh, double volume_tolerance) {
+namespace {
+
+struct Halfspaces {
+  std::vector<Vec3> normal;
+  std::vector<double> offset;  // inside: normal · x <= offset
+  Box3 box;
+  bool contains(const Vec3& p, double margin = 0.0) const {
+    if ((p.array() < box.min.array() - margin).any() || (p.array() > box.max.array() + margin).any()) return false;
+    for (std::size_t i = 0; i < normal.size(); ++i)
+      if (normal[i].dot(p) > offset[i] + margin) return false;
+    return true;
+  }
+};
+
+/// Heights (profile frame) of the middles of the slabs where a solid of revolution's region does
+/// not reach the axis although the profile spans them: its cavities and holes.
+std::vector<double> axis_gaps(const std::vector<Vec2>& profile) {
+  std::vector<double> heights;
+  for (const Vec2& p : profile) heights.push_back(p.y());
+  std::sort(heights.begin(), heights.end());
+  heights.erase(std::unique(heights.begin(), heights.end()), heights.end());
+  std::vector<double> gaps;
+  for (std::size_t k = 0; k + 1 < heights.size(); ++k) {
+    const double zm = 0.5 * (heights[k] + heights[k + 1]);
+    double r_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < profile.size(); ++i) {
+      const Vec2& a = profile[i];
+      const Vec2& b = profile[(i + 1) % profile.size()];
+      if ((a.y() - zm) * (b.y() - zm) < 0.0) r_min = std::min(r_min, r_at(a, b, zm));
+    }
+    if (std::isfinite(r_min) && r_min > 1e-6) gaps.push_back(zm);
+  }
+  return gaps;
+}
+
+}  // namespace
+
+ModelQuality model_quality(const std::vector<ConvexPiece>& pieces, const Mesh& mesh, const io::ObjectSpec& spec,
+                           RandomStream& rng, std::size_t samples) {
+  ModelQuality q;
+  q.mesh_volume = std::abs(signed_volume(mesh));
+  const auto faces = hull_faces(pieces);
+  std::vector<Halfspaces> hulls(pieces.size());
+  Box3 all;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    for (const auto& f : faces[k]) {
+      const Vec3 n = (f[1] - f[0]).cross(f[2] - f[0]);
+      if (!(n.norm() > 1e-18)) continue;
+      hulls[k].normal.push_back(n.normalized());
+      hulls[k].offset.push_back(n.normalized().dot(f[0]));
+    }
+    for (const Vec3& v : pieces[k].vertices) hulls[k].box.extend(v), all.extend(v);
+  }
+  // 1. The union's volume.
+  std::size_t inside = 0;
+  const Vec3 lo = all.min, size = all.extents();
+  for (std::size_t i = 0; i < samples; ++i) {
+    const Vec3 p = lo + Vec3(rng.uniform() * size.x(), rng.uniform() * size.y(), rng.uniform() * size.z());
+    for (const Halfspaces& h : hulls)
+      if (h.contains(p)) {
+        ++inside;
+        break;
+      }
+  }
+  q.union_volume = double(inside) / double(samples) * size.prod();
+  q.volume_error = q.mesh_volume > 0 ? q.union_volume / q.mesh_volume - 1.0 : std::nan("");
+  // 2. The outer boundary's distance to the mesh: area-weighted samples of every hull face, kept
+  // where no other piece holds them (a face shared with a neighbouring piece lies on that piece:
+  // within 1 µm of it counts as held).
+  std::vector<std::pair<std::size_t, const std::array<Vec3, 3>*>> tris;
+  std::vector<double> cumulative;
+  double total = 0.0;
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (const auto& f : faces[k]) {
+      total += 0.5 * (f[1] - f[0]).cross(f[2] - f[0]).norm();
+      tris.emplace_back(k, &f);
+      cumulative.push_back(total);
+    }
+  std::vector<Vec3> boundary;
+  for (int i = 0; i < 20000 && total > 0.0; ++i) {
+    const double pick = rng.uniform() * total;
+    const std::size_t t = std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
+    const auto& f = *tris[std::min(t, tris.size() - 1)].second;
+    const double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
+    const Vec3 p = (1 - r1) * f[0] + r1 * (1 - r2) * f[1] + r1 * r2 * f[2];
+    bool covered = false;
+    for (std::size_t k = 0; k < hulls.size() && !covered; ++k)
+      covered = k != tris[std::min(t, tris.size() - 1)].first && hulls[k].contains(p, 1e-6);
+    if (!covered) boundary.push_back(p);
+  }
+  if (!boundary.empty()) {
+    const eval::MeshDistance md(mesh);
+    std::vector<double> d = md.distances(boundary);
+    std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(0.95 * double(d.size() - 1)), d.end());
+    q.boundary_p95 = d[std::size_t(0.95 * double(d.size() - 1))];
+  }
+  // 3. Probes in the cavities and holes of a procedural solid of revolution.
+  if (spec.procedural && spec.procedural->kind == "revolve") {
+    double z_min = std::numeric_limits<double>::infinity();
+    for (const Vec2& p : spec.procedural->polygon) z_min = std::min(z_min, p.y());
+    for (double z : axis_gaps(spec.procedural->polygon)) q.probes.emplace_back(0.0, 0.0, z - z_min);
+  }
+  for (const Vec3& p : q.probes)
+    for (const Halfspaces& h : hulls) q.probes_outside = q.probes_outside && !h.contains(p);
+  q.passes = std::abs(q.volume_error) <= 0.03 && q.boundary_p95 <= 0.002 && q.probes_outside;
+  return q;
+}
+
+PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh) {
   PhysicsModel m;
   m.mesh_volume = std::abs(signed_volume(mesh));
   if (spec.procedural && spec.procedural->kind == "revolve") {
@@ -148,13 +258,25 @@ PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh, double 
     }
     m.pieces = {ConvexPiece{mesh.vertices}};
   } else {
+    // A scan's hull from every vertex; a mesh far larger than any scan is refused outright (its
+    // hull and the quality test would take minutes; input from others must not).
+    if (mesh.vertices.size() > kMaxHullVertices) {
+      m.reason = fmt::format("no physics model: the mesh has {} vertices (more than {} for a convex hull)",
+                             mesh.vertices.size(), kMaxHullVertices);
+      return m;
+    }
     m.pieces = {ConvexPiece{mesh.vertices}};
   }
   for (const ConvexPiece& p : m.pieces) m.volume += convex_volume(p);
-  if (!spec.procedural && !(std::abs(m.volume - m.mesh_volume) <= volume_tolerance * m.mesh_volume)) {
-    m.reason = fmt::format("no physics model: the convex hull holds {:.0f} ml against the mesh's {:.0f} ml "
-                           "(more than {:.0f} % apart: a cavity or a concave side the hull would fill)",
-                           m.volume * 1e6, m.mesh_volume * 1e6, 100 * volume_tolerance);
+  RandomStream rng(StreamKey{1, "physics", spec.full_name(), "-", 0, "quality"});
+  m.quality = model_quality(m.pieces, mesh, spec, rng);
+  if (!m.quality.passes) {
+    m.reason = fmt::format("no physics model: its {} convex piece{} hold {:.0f} ml against the mesh's {:.0f} ml "
+                           "({:+.1f} %, at most 3 %), their outer boundary lies {:.1f} mm from it at the 95th "
+                           "percentile (at most 2 mm){}",
+                           m.pieces.size(), m.pieces.size() == 1 ? "" : "s", m.quality.union_volume * 1e6,
+                           m.mesh_volume * 1e6, 100 * m.quality.volume_error, m.quality.boundary_p95 * 1e3,
+                           m.quality.probes_outside ? "" : ", and they close a cavity");
     m.pieces.clear();
   }
   return m;

@@ -205,6 +205,54 @@ std::string scene_mjcf(const PhysicsScene& scene, const grasp::GripperGeometry& 
   return x;
 }
 
+std::vector<std::vector<std::array<Vec3, 3>>> hull_faces(const std::vector<ConvexPiece>& pieces) {
+  RigidBody body;
+  body.pieces = pieces;
+  body.mass = 1.0;
+  check_body(body, "the pieces", true);
+  install_handlers();
+  std::string xml = "<mujoco>\n  <asset>\n";
+  for (std::size_t k = 0; k < pieces.size(); ++k) xml += mesh_asset(fmt::format("piece_{}", k), pieces[k]);
+  xml += "  </asset>\n  <worldbody>\n";
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    xml += fmt::format("    <geom name=\"piece_{0}\" type=\"mesh\" mesh=\"piece_{0}\"/>\n", k);
+  xml += "  </worldbody>\n</mujoco>\n";
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), "hulls.xml", int(xml.size())) != 0) throw std::runtime_error("MuJoCo: cannot allocate the VFS file");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "hulls.xml")], xml.data(), xml.size());
+  char error[1000] = "";
+  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML("hulls.xml", vfs.get(), error, sizeof error));
+  if (!m) throw std::runtime_error(std::string("MuJoCo: the pieces do not compile: ") + error);
+  std::vector<std::vector<std::array<Vec3, 3>>> out(pieces.size());
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const int geom = int(k), mesh = m->geom_dataid[geom];
+    const int adr = m->mesh_graphadr[mesh];
+    if (adr < 0) throw std::runtime_error("MuJoCo built no convex hull for a piece");
+    // MuJoCo moves a mesh into its inertial frame; the geom's pose puts it back.
+    Pose T = Pose::Identity();
+    const mjtNum* q = m->geom_quat + 4 * geom;
+    T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+    T.translation() = Vec3(m->geom_pos[3 * geom], m->geom_pos[3 * geom + 1], m->geom_pos[3 * geom + 2]);
+    const int* graph = m->mesh_graph + adr;
+    const int numvert = graph[0], numface = graph[1];
+    const int* face = graph + 2 + 3 * numvert + 3 * numface;  // after vert_edgeadr, vert_globalid, edge_localid
+    auto vertex = [&](int id) {
+      const float* v = m->mesh_vert + 3 * (m->mesh_vertadr[mesh] + id);
+      return Vec3(T * Vec3(v[0], v[1], v[2]));
+    };
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& v : pieces[k].vertices) centre += v;
+    centre /= double(pieces[k].vertices.size());
+    for (int f = 0; f < numface; ++f) {
+      std::array<Vec3, 3> tri{vertex(face[3 * f]), vertex(face[3 * f + 1]), vertex(face[3 * f + 2])};
+      if ((tri[1] - tri[0]).cross(tri[2] - tri[0]).dot(tri[0] - centre) < 0.0) std::swap(tri[1], tri[2]);
+      out[k].push_back(tri);
+    }
+  }
+  return out;
+}
+
 double convex_volume(const ConvexPiece& piece) {
   RigidBody body;
   body.pieces = {piece};

@@ -4,6 +4,7 @@
 // (docs/CONVENTIONS.md): metres, z up, the table's top the plane z = 0.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -138,23 +139,50 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
 /// Volume (m³) of a piece's convex hull (computed by MuJoCo's mesh compiler).
 double convex_volume(const ConvexPiece& piece);
 
+/// \brief The faces of each piece's convex hull as MuJoCo builds it (its collision geometry):
+/// triangles (m, the pieces' frame), outward by the hull's centroid.
+std::vector<std::vector<std::array<Vec3, 3>>> hull_faces(const std::vector<ConvexPiece>& pieces);
+
+/// How well a set of pieces stands for a mesh (issue 16's quality test).
+struct ModelQuality {
+  double union_volume = 0.0;   ///< m³, Monte Carlo over the pieces' bounding box
+  double mesh_volume = 0.0;    ///< m³ enclosed by the mesh
+  double volume_error = 0.0;   ///< union / mesh − 1
+  double boundary_p95 = 0.0;   ///< m, 95th percentile of the distance of outer-boundary samples to the mesh
+  std::vector<Vec3> probes;    ///< points inside the object's cavities or holes (empty: none known)
+  bool probes_outside = true;  ///< every probe lies outside every piece
+  bool passes = false;         ///< |volume_error| <= 3 %, boundary_p95 <= 2 mm, probes outside
+};
+
+/// \brief The quality test of a physics model against its object's mesh: the pieces' union
+/// volume (`samples` uniform points in their bounding box), the distance to the mesh of 20 000
+/// samples of the union's outer boundary (hull faces not inside another piece), and, for a
+/// procedural solid of revolution with inner walls, a probe on the axis in every cavity or hole
+/// (heights where the profile does not reach the axis), which must lie outside all pieces.
+/// \param pieces object frame. \param mesh the object's mesh, same frame.
+/// \param spec the object (for its procedural profile). \param rng the samples' stream.
+ModelQuality model_quality(const std::vector<ConvexPiece>& pieces, const Mesh& mesh, const io::ObjectSpec& spec,
+                           RandomStream& rng, std::size_t samples = 50000);
+
 /// An object as the physics engine sees it, or why it cannot be simulated.
 struct PhysicsModel {
   std::vector<ConvexPiece> pieces;  ///< object frame; empty when `reason` is set
   double volume = 0.0;              ///< m³ of the pieces (disjoint: their sum)
   double mesh_volume = 0.0;         ///< m³ enclosed by the object's mesh
   std::string reason;               ///< "" when simulated; else why not ("no physics model: ...")
+  ModelQuality quality;             ///< the pieces against the mesh (model_quality)
 };
 
 /// \brief The physics model of an object. Procedural solids get their exact decomposition (a solid
 /// of revolution `revolved_pieces` with 24 meridians, within 1.1 % of the volume of a thin wall; a
-/// convex prism itself); any other mesh (a scan) its convex hull,
-/// accepted only when the hull's volume is within `volume_tolerance` of the mesh's: a mug's or a
-/// bowl's hull fills the cavity and is refused ("no physics model").
+/// convex prism itself); any other mesh (a scan) its convex hull. Every model must pass
+/// `model_quality` (union volume within 3 % of the mesh's, outer boundary within 2 mm at the 95th
+/// percentile, cavities open; a fixed stream keyed by the object's name); a mug's or a bowl's hull
+/// fills the cavity and is refused ("no physics model: ...", with the measures), as is a mesh of
+/// more than 200 000 vertices (its hull and test would take minutes).
 /// \param spec the object (its procedural shape, where it has one).
 /// \param mesh the object's mesh in its object frame (as loaded, normalized).
-/// \param volume_tolerance relative volume difference allowed for a hull. Default 0.03.
-PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh, double volume_tolerance = 0.03);
+PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh);
 
 /// \brief Simulates one grasp: the object settles on the table; the hand (GripperGeometry: palm
 /// and two force-limited fingers, each with a spherical pad) starts `pregrasp_distance` back along the approach with the jaws

@@ -80,11 +80,15 @@ PhysicsScene household_scene(const std::string& name, const Vec3& at, bool exact
   io::ObjectSpec spec = household(name);
   const Mesh mesh = io::build_procedural_mesh(spec);
   if (!exact) spec.procedural.reset();  // as a scan: its convex hull, if that passes
-  const PhysicsModel model = physics_model(spec, mesh, exact ? 0.03 : 10.0);
-  if (!model.reason.empty()) throw std::runtime_error(model.reason);
+  // As a scan the cup is refused; its hull is what a decomposition that closes cavities would give.
+  const std::vector<ConvexPiece> pieces =
+      exact ? physics_model(spec, mesh).pieces : std::vector<ConvexPiece>{ConvexPiece{mesh.vertices}};
+  if (pieces.empty()) throw std::runtime_error(physics_model(spec, mesh).reason);
+  double volume = 0.0;
+  for (const ConvexPiece& p : pieces) volume += convex_volume(p);
   PhysicsScene s;
-  s.object.pieces = model.pieces;
-  s.object.mass = model.volume * 600.0;
+  s.object.pieces = pieces;
+  s.object.mass = volume * 600.0;
   s.object.world_T_body.translation() = at;
   return s;
 }
@@ -116,11 +120,21 @@ TEST(RevolvedPieces, HoldTheMeshVolumeAndLeaveTheCavityOpen) {
                 model.mesh_volume * 1e6);
   }
   EXPECT_EQ(physics_model(household("apple"), io::build_procedural_mesh(household("apple"))).pieces.size(), 1u);
+  // The quality test: every exact model passes, with its cavity probes outside.
+  for (const std::string name : {"microwave_cup", "toilet_paper_roll", "bowl", "apple"}) {
+    const PhysicsModel m = physics_model(household(name), io::build_procedural_mesh(household(name)));
+    EXPECT_TRUE(m.quality.passes) << name;
+    EXPECT_NEAR(m.quality.union_volume, m.volume, 0.01 * m.volume) << name;  // Monte Carlo, 50 000 samples
+    EXPECT_LT(m.quality.boundary_p95, 0.001) << name;  // the 24-gon chords lie within 0.5 mm
+    EXPECT_EQ(m.quality.probes.empty(), name == "apple") << name;
+    EXPECT_TRUE(m.quality.probes_outside) << name;
+  }
   // As a scan (no procedural shape), a cup's hull fills the cavity: refused.
   io::ObjectSpec scan = household("microwave_cup");
   scan.procedural.reset();
   const PhysicsModel hull = physics_model(scan, io::build_procedural_mesh(household("microwave_cup")));
   EXPECT_NE(hull.reason.find("no physics model"), std::string::npos);
+  EXPECT_GT(hull.quality.volume_error, 1.0);  // the hull holds several times the cup's material
   io::ObjectSpec can = household("soup_can");
   can.procedural.reset();
   EXPECT_TRUE(physics_model(can, io::build_procedural_mesh(household("soup_can"))).reason.empty());
