@@ -39,3 +39,9 @@ add_executable(bench_physics bench_physics.cpp)
 target_link_libraries(bench_physics PRIVATE benchmark::benchmark symgrasp::physics symgrasp::io)
 target_compile_definitions(bench_physics PRIVATE SYMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_physics PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# The view -> completion chain on the five Table I stand-ins: simulate, perceive, complete by each method.
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE benchmark::benchmark symgrasp::pipeline symgrasp::sim symgrasp::perception symgrasp::io)
+target_compile_definitions(bench_pipeline PRIVATE SYMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

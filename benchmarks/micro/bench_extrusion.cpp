@@ -46,7 +46,8 @@ void BM_RotationalAnalysis(benchmark::State& state) {
   state.counters["points"] = double(cloud.size());
 }
 
-// As the accuracy configs run it: k = 120 normals and the table known (z = 0), so the walls
+// With k = 120 normals (the accuracy configs' fixed k before normals were chosen from the cloud,
+// which gives about 100 on these cuts) and the table known (z = 0), so the walls
 // continue to it and the table-normal start runs where the RANSAC axis is not upright already
 // (arg 0: the can, start skipped; arg 1: the sphere, start refined and kept).
 void BM_RotationalAnalysisWithTable(benchmark::State& state) {
