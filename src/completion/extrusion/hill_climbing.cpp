@@ -1,4 +1,5 @@
-// Dynamic hill climbing (Yuret & de la Maza 1993), as specified in shared/DESIGN.md §8 step 3.
+// Dynamic hill climbing (Yuret & de la Maza 1993): the refinement of the rotational axis on the
+// paper's eq. 3 (§III-B), see extrusion.hpp for the contract.
 #include "completion/extrusion/extrusion.hpp"
 
 #include <algorithm>

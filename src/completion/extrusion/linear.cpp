@@ -1,4 +1,4 @@
-// Linear extrusion (paper §III-B last paragraphs, Fig. 6; shared/DESIGN.md §8): similar-normal
+// Linear extrusion (paper §III-B last paragraphs, Fig. 6): similar-normal
 // pair votes clustered on the sphere, the extrusion axis perpendicular to the profile's normals,
 // the profile projected along it and completed (convex hull, optionally mirrored), extruded over
 // the observed extent and sampled. See extrusion.hpp for the contract.

@@ -1,4 +1,4 @@
-// Rotational extrusion (paper §III-B; shared/DESIGN.md §8 steps 1–4): axis hypotheses from
+// Rotational extrusion (paper §III-B, eq. 3): axis hypotheses from
 // intersected normal lines, RANSAC + least-squares initial axis, dynamic-hill-climbing refinement
 // on eq. 3, profile curve and revolved cloud.
 #include "completion/extrusion/extrusion.hpp"

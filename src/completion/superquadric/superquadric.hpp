@@ -1,7 +1,7 @@
 // symgrasp completion/superquadric: superquadric shapes (Barr 1981), their inside-outside function,
 // near-uniform surface sampling, meshing, and a bounded Levenberg–Marquardt fit to a point cloud
 // (Solina & Bajcsy 1990; coarse-to-fine over voxel scales as in Duncan et al. 2013). This is step 2
-// of completion pipeline A (paper §III-A, eq. 1–2; shared/DESIGN.md §7): the fit runs on the
+// of completion pipeline A (paper §III-A, eq. 1–2): the fit runs on the
 // observed cloud ("plain") or on the observed ∪ mirrored cloud of the symmetry step.
 //
 // Units: metres and radians throughout. Ceres stays behind this header (fit.cpp only).
@@ -77,7 +77,7 @@ struct SuperquadricOptions {
   /// 1.5 × the largest extent of the UNMIRRORED (observed) cloud, and use the same value for the
   /// plain and for the mirrored input: one bound for all three axes. The √(abc) factor of the
   /// residual favours thin shapes, so a per-axis bound from the visible extent (which, seen from
-  /// the front only, is just noise along the depth) hides what mirroring buys (DESIGN.md §7).
+  /// the front only, is just noise along the depth) hides what mirroring buys.
   double size_max = 0.0;
   /// Voxel sizes of the coarse-to-fine schedule (m), each >= 0, coarse first; 0 = the full cloud.
   /// Each scale fits the hash-grid centroids of its voxels, warm-started from the previous scale.
@@ -115,7 +115,8 @@ struct SuperquadricOptions {
   Plane table{Vec3::UnitZ(), 0.0};
   /// With rest_on_table: also penalise a gap between the lowest point and the table (the object
   /// stands on it), i.e. the residual is two-sided, table_weight·√N·√(abc)·2·g/h with g the signed
-  /// height of the lowest point above the table. Default false (one-sided, as DESIGN.md §7).
+  /// height of the lowest point above the table. Default false (one-sided: only sinking below the
+  /// table is penalised).
   bool table_contact = false;
   /// Weight of the table prior (dimensionless, >= 0). Default 1.
   double table_weight = 1.0;
