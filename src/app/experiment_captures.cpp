@@ -256,15 +256,13 @@ std::string split_markdown(ExperimentContext& ctx, const CapturesSettings& s) {
   if (ctx.halves.empty()) return "";
   using results::format_number;
   std::vector<std::vector<std::string>> rows;
-  for (const std::string half : {"tuning", "held"})
-    for (const std::string category : {"rotational", "linear", "rotational+linear", "irregular", "unknown"})
+  for (const auto& half : split_halves())
+    for (const auto& category : split_categories())
       for (const auto& method : s.methods) {
         std::vector<TrialRecord> subset;
         std::size_t objects = 0, meeting = 0;
         for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
-          const std::string c = ctx.objects[o].spec.truth.category;
-          if (ctx.halves[o] != half || !(c == category || (category == "rotational+linear" && (c == "rotational" || c == "linear"))))
-            continue;
+          if (ctx.halves[o] != half || !in_split_group(ctx.objects[o].spec.truth.category, category)) continue;
           std::vector<TrialRecord> of_object;
           for (const auto& r : ctx.records)
             if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("method") == method) of_object.push_back(r);

@@ -59,7 +59,8 @@ TrialRecord measure(const LoadedObject& o, int width_directions) {
     const physics::PhysicsModel pm = physics::physics_model(o.spec, m);
     r.set("physics_pieces", pm.reason.empty() ? double(pm.pieces.size()) : 0.0);
     r.set("physics_volume_ml", pm.volume * 1e6);
-    r.set("physics_volume_error_pct", pm.mesh_volume > 0 ? (pm.volume - pm.mesh_volume) / pm.mesh_volume * 100 : nan());
+    const double mesh_volume = pm.quality.mesh_volume;
+    r.set("physics_volume_error_pct", mesh_volume > 0 ? (pm.volume - mesh_volume) / mesh_volume * 100 : nan());
     r.set("physics_union_error_pct", pm.quality.volume_error * 100);  // Monte Carlo over the pieces
     r.set("physics_boundary_p95_mm", pm.quality.boundary_p95 * 1e3);
     r.set("physics_probes", fmt::format("{} ({})", pm.quality.probes.size(), pm.quality.probes_outside ? "outside" : "inside a piece"));

@@ -13,9 +13,9 @@
 
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
+#include "app/judges.hpp"
 #include "app/sim_config.hpp"
 #include "grasp/grasp.hpp"
-#include "physics/physics.hpp"
 #include "pipeline/pipeline.hpp"
 
 namespace symgrasp::app {
@@ -60,7 +60,7 @@ struct Table2Settings {
   double clutter_margin = 0.005;
   /// How each execution is judged (one row per execution and judge, docs/CONFIG.md): physics (a
   /// lift on MuJoCo), geometric (the contact rules of grasp::execute_grasp), force-closure (at μ 0.5).
-  std::vector<std::string> judges{"physics", "geometric", "force-closure"};
+  std::vector<std::string> judges = judge_names();
   physics::PhysicsOptions physics;
   double closure_friction = 0.5;  ///< μ at which the force-closure judge counts a success
 };
@@ -160,33 +160,14 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
   base.set("rejected", rejected);
   base.set("plan_ms", plan.plan_ms);
 
-  const Mesh truth_mesh = transformed(target.mesh.mesh, scene.objects[0].world_T_object);
-  const grasp::CollisionMesh truth(truth_mesh);
-  const Vec3 com = grasp::centre_of_mass(truth_mesh);
-  grasp::Obstacles true_obstacles;
-  std::vector<std::unique_ptr<grasp::CollisionMesh>> true_clutter;
-  for (std::size_t i = 1; i < scene.objects.size(); ++i) {
-    true_clutter.push_back(std::make_unique<grasp::CollisionMesh>(
-        transformed(scene.objects[i].mesh, scene.objects[i].world_T_object)));
-    true_obstacles.clutter.push_back(true_clutter.back().get());
-  }
+  const Mesh truth_mesh = transformed(target.mesh.mesh, scene.objects[0].world_T_object);  // for the figures
   std::size_t before_ik = plan.grasps.size() + plan.rejected[std::size_t(grasp::Verdict::no_ik)];
-  // The physics judge's world: the true object as its convex pieces (or why it has none), the
-  // clutter as convex hulls, where they stand.
-  physics::PhysicsModel model;
-  physics::PhysicsScene world;
-  if (has(s.judges, "physics")) {
-    model = physics::physics_model(target.spec, target.mesh.mesh);
-    world.object.pieces = model.pieces;
-    world.object.mass = model.volume * s.physics.object_density;
-    world.object.world_T_body = scene.objects[0].world_T_object;
-    for (std::size_t i = 1; i < scene.objects.size(); ++i) {
-      physics::RigidBody b;
-      b.pieces = {physics::ConvexPiece{scene.objects[i].mesh.vertices}};
-      b.world_T_body = scene.objects[i].world_T_object;
-      world.obstacles.push_back(std::move(b));
-    }
-  }
+  // Execution sees the truth: the object and the clutter where they stand.
+  std::vector<std::pair<Mesh, Pose>> true_clutter;
+  for (std::size_t i = 1; i < scene.objects.size(); ++i)
+    true_clutter.emplace_back(scene.objects[i].mesh, scene.objects[i].world_T_object);
+  const ExecutionJudge judge(s.judges, target.spec, target.mesh.mesh, scene.objects[0].world_T_object, true_clutter,
+                             s.planner.gripper, s.execution, s.physics, s.closure_friction);
 
   std::vector<TrialRecord> rows;
   std::optional<grasp::Grasp> first_grasp;
@@ -223,48 +204,28 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
       r.set("search_moves", found.moves);
       // One calibration error per execution, shared by every judge.
       const Pose error = grasp::sample_calibration_error(rng, eo, found.grasp.centre);
-      for (const auto& judge : s.judges) {
+      for (const auto& name : s.judges) {
         TrialRecord j = r;
-        j.set("judge", judge);
-        bool success = false;
-        std::string failure;
-        if (judge == "geometric") {
-          const grasp::Execution x =
-              grasp::execute_grasp(found.grasp, truth, com, true_obstacles, s.planner.gripper, eo, error);
-          success = x.success;
-          failure = x.failure;
-          j.set("width_mm", x.width * 1e3);
-          j.set("moment_arm_mm", x.moment_arm * 1e3);
-        } else if (judge == "force-closure") {  // the contacts only: the approach is not judged
-          const grasp::ForceClosure fc = grasp::force_closure(found.grasp, truth, s.planner.gripper, error);
-          j.set("mu_closure", fc.mu_grid);
-          success = fc.contact && fc.mu_grid <= s.closure_friction + 1e-12;
-          failure = !fc.contact ? "a finger missed the object"
-                    : success   ? ""
-                                : fmt::format("not in force closure at mu {:.1f}", s.closure_friction);
-        } else if (!model.reason.empty()) {  // physics without a model of the object
-          failure = model.reason;
-        } else {
-          const double opening = std::min(s.planner.gripper.max_aperture,
-                                          found.grasp.opening > 0.0 ? found.grasp.opening : s.planner.gripper.max_aperture);
-          const physics::TrialOutcome x =
-              physics::simulate_grasp(world, s.planner.gripper, error * found.grasp.world_T_tcp(), opening, s.physics);
-          success = x.success;
-          failure = x.failure;
-          j.set("rise_mm", x.rise * 1e3);
-          j.set("approach_displacement_mm", x.approach_displacement * 1e3);
-          j.set("physics_ms", x.wall_ms);
-          if (k == 0 && e == 0) first_physics = x;
+        j.set("judge", name);
+        const Judgement x = judge.judge(name, found.grasp, error);
+        if (x.width) j.set("width_mm", *x.width * 1e3);
+        if (x.moment_arm) j.set("moment_arm_mm", *x.moment_arm * 1e3);
+        if (x.mu_closure) j.set("mu_closure", *x.mu_closure);
+        if (x.physics) {
+          j.set("rise_mm", x.physics->rise * 1e3);
+          j.set("approach_displacement_mm", x.physics->approach_displacement * 1e3);
+          j.set("physics_ms", x.physics->wall_ms);
+          if (k == 0 && e == 0) first_physics = x.physics;
         }
-        j.set("success", success ? 1.0 : 0.0);  // numeric, so that summaries average it
-        j.set("failure", failure);
-        if (failure.rfind("simulation: ", 0) == 0) {  // a MuJoCo error or warning: the trial is void
+        j.set("success", x.success ? 1.0 : 0.0);  // numeric, so that summaries average it
+        j.set("failure", x.failure);
+        if (x.void_trial) {
           j.status = "failed";
-          j.reason = failure;
+          j.reason = x.failure;
         }
-        if (k == 0 && e == 0 && judge == s.judges.front()) {
+        if (k == 0 && e == 0 && name == s.judges.front()) {
           first_grasp = found.grasp;
-          first_outcome = fmt::format("{} ({})", success ? "lifted" : failure, judge);
+          first_outcome = fmt::format("{} ({})", x.success ? "lifted" : x.failure, name);
         }
         rows.push_back(j);
       }
@@ -535,8 +496,7 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
                        "contact rules), force-closure (antipodal contacts at mu 0.5); one row per execution and judge");
   if (s.judges.empty()) t.fail("judges", "expected at least one of physics, geometric, force-closure");
   for (std::size_t i = 0; i < s.judges.size(); ++i) {
-    if (s.judges[i] != "physics" && s.judges[i] != "geometric" && s.judges[i] != "force-closure")
-      t.fail("judges", "'" + s.judges[i] + "' is not one of physics, geometric, force-closure");
+    if (!has(judge_names(), s.judges[i])) t.fail("judges", "'" + s.judges[i] + "' is not one of physics, geometric, force-closure");
     for (std::size_t j = 0; j < i; ++j)
       if (s.judges[j] == s.judges[i]) t.fail("judges", "'" + s.judges[i] + "' appears twice");
   }

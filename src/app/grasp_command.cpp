@@ -12,7 +12,7 @@
 #include "app/app.hpp"
 #include "app/exit_codes.hpp"
 #include "grasp/grasp.hpp"
-#include "physics/physics.hpp"
+#include "app/judges.hpp"
 
 namespace symgrasp::app {
 namespace {
@@ -39,60 +39,32 @@ Json grasp_json(const grasp::Grasp& g) {
 /// The first `executions` grasps of the plan executed on the mesh itself (no calibration error),
 /// each judged as Table II judges: one JSON object and one log line per execution and judge.
 Json judge_grasps(const GraspOptions& options, const io::NormalizedMesh& loaded, const Pose& world_T_object,
-                  const Mesh& mesh, const grasp::GraspPlan& plan, const grasp::PlannerOptions& planner) {
-  const std::vector<std::string> judges = options.judge == "all"
-                                              ? std::vector<std::string>{"physics", "geometric", "force-closure"}
-                                              : std::vector<std::string>{options.judge};
-  const grasp::CollisionMesh truth(mesh);
-  const Vec3 com = grasp::centre_of_mass(mesh);
-  io::ObjectSpec spec;  // a mesh from a file: its convex hull, where that holds its volume
+                  const grasp::GraspPlan& plan, const grasp::PlannerOptions& planner) {
+  io::ObjectSpec spec;  // a mesh from a file: its convex hull, where that passes the quality test
   spec.dataset = "file";
   spec.name = options.mesh.filename().string();
-  physics::PhysicsModel model;
-  physics::PhysicsScene world;
-  if (std::find(judges.begin(), judges.end(), "physics") != judges.end()) {
-    model = physics::physics_model(spec, loaded.mesh);
-    world.object.pieces = model.pieces;
-    world.object.mass = model.volume * physics::PhysicsOptions{}.object_density;
-    world.object.world_T_body = world_T_object;
-  }
+  const ExecutionJudge judge(options.judge == "all" ? judge_names() : std::vector<std::string>{options.judge}, spec,
+                             loaded.mesh, world_T_object, {}, planner.gripper, grasp::ExecutionOptions{},
+                             physics::PhysicsOptions{});
   Json all = Json::array();
   const std::size_t n = std::min<std::size_t>(std::size_t(options.executions), plan.grasps.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const grasp::Grasp& g = plan.grasps[i];
-    for (const auto& judge : judges) {
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& name : judge.judges()) {
+      const Judgement x = judge.judge(name, plan.grasps[i], Pose::Identity());
       Json j = Json::object();
       j["grasp"] = i;
-      j["judge"] = judge;
-      bool success = false;
-      std::string failure;
-      if (judge == "geometric") {
-        const grasp::Execution x = grasp::execute_grasp(g, truth, com, grasp::Obstacles{}, planner.gripper,
-                                                        grasp::ExecutionOptions{}, Pose::Identity());
-        success = x.success;
-        failure = x.failure;
-      } else if (judge == "force-closure") {
-        const grasp::ForceClosure fc = grasp::force_closure(g, truth, planner.gripper, Pose::Identity());
-        success = fc.contact && fc.mu_grid <= 0.5 + 1e-12;
-        failure = !fc.contact ? "a finger missed the object" : success ? "" : "not in force closure at mu 0.5";
-        j["mu_closure"] = fc.mu_grid;
-      } else if (!model.reason.empty()) {
-        failure = model.reason;
-      } else {
-        const double opening = std::min(planner.gripper.max_aperture, g.opening > 0.0 ? g.opening : planner.gripper.max_aperture);
-        const physics::TrialOutcome x = physics::simulate_grasp(world, planner.gripper, g.world_T_tcp(), opening);
-        success = x.success;
-        failure = x.failure;
-        j["rise_m"] = x.rise;
-        j["approach_displacement_m"] = x.approach_displacement;
-        j["physics_ms"] = x.wall_ms;
+      j["judge"] = name;
+      if (x.mu_closure) j["mu_closure"] = *x.mu_closure;
+      if (x.physics) {
+        j["rise_m"] = x.physics->rise;
+        j["approach_displacement_m"] = x.physics->approach_displacement;
+        j["physics_ms"] = x.physics->wall_ms;
       }
-      j["success"] = success;
-      j["failure"] = failure;
-      spdlog::info("grasp {} ({}): {}", i, judge, success ? "lifted" : failure);
+      j["success"] = x.success;
+      j["failure"] = x.failure;
+      spdlog::info("grasp {} ({}): {}", i, name, x.success ? "lifted" : x.failure);
       all.push_back(j);
     }
-  }
   return all;
 }
 
@@ -167,7 +139,7 @@ int grasp_command(const GraspOptions& options) {
         out["best"] = best;
       }
     }
-    if (options.judge != "none") out["executions"] = judge_grasps(options, loaded, world_T_object, mesh, plan, planner_options);
+    if (options.judge != "none") out["executions"] = judge_grasps(options, loaded, world_T_object, plan, planner_options);
     Json grasps = Json::array();
     for (const auto& g : plan.grasps) grasps.push_back(grasp_json(g));
     out["grasps"] = grasps;

@@ -81,20 +81,9 @@ sim::CutOptions read_cut(const io::ConfigSection& config) {
 }
 
 int read_normal_neighbours(const io::ConfigSection& perception) {
-  const std::string k = perception.string(
-      "normal_neighbours", "auto",
-      "k nearest neighbours for normals: auto (from each cloud's spacing and noise) or a number 3-1000");
-  if (k == "auto") return perception::kNeighboursFromCloud;
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(k, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != k.size() || value < 3 || value > 1000)
-    perception.fail("normal_neighbours", "expected auto or a whole number 3-1000, got '" + k + "'");
-  return int(value);
+  const std::string doc = "k nearest neighbours for normals: auto (from each cloud's spacing and noise) or a number 3-1000";
+  if (perception.string("normal_neighbours", "auto", doc) == "auto") return perception::kNeighboursFromCloud;
+  return int(perception.integer("normal_neighbours", 20, doc, 3, 1000));
 }
 
 perception::PerceptionOptions read_perception(const io::ConfigSection& config) {

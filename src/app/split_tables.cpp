@@ -17,9 +17,6 @@ using results::TrialRecord;
 
 constexpr double kGarbageMm = 15.0;  // an ok completion this far off the truth is garbage
 
-const std::vector<std::string> kHalves{"tuning", "held"};
-// "rotational+linear": the two categories the thresholds are stated on, together.
-const std::vector<std::string> kCategories{"rotational", "linear", "rotational+linear", "irregular", "unknown"};
 
 struct Counts {
   std::size_t ok = 0, suspect = 0, failed = 0, garbage = 0, symmetry_rows = 0, symmetry_found = 0;
@@ -46,6 +43,20 @@ double mean(const std::vector<TrialRecord>& rows, const char* metric, SummaryRow
 
 }  // namespace
 
+const std::vector<std::string>& split_halves() {
+  static const std::vector<std::string> halves{"tuning", "held"};
+  return halves;
+}
+
+const std::vector<std::string>& split_categories() {
+  static const std::vector<std::string> categories{"rotational", "linear", "rotational+linear", "irregular", "unknown"};
+  return categories;
+}
+
+bool in_split_group(const std::string& category, const std::string& group) {
+  return category == group || (group == "rotational+linear" && (category == "rotational" || category == "linear"));
+}
+
 std::string split_tables(ExperimentContext& ctx, const SplitTables& what) {
   if (ctx.halves.empty()) return "";
   // rows by (half, category, variant) and by (object, variant)
@@ -55,14 +66,13 @@ std::string split_tables(ExperimentContext& ctx, const SplitTables& what) {
   for (const auto& r : ctx.records) {
     const std::string v = what.variant_of(r);
     if (!variants.count(v)) continue;
-    const std::string category = r.text("category");
-    by_group[{r.text("half"), category, v}].push_back(r);
-    if (category == "rotational" || category == "linear") by_group[{r.text("half"), "rotational+linear", v}].push_back(r);
+    for (const auto& group : split_categories())
+      if (in_split_group(r.text("category"), group)) by_group[{r.text("half"), group, v}].push_back(r);
     by_object[{r.text("object"), v}].push_back(r);
   }
   std::vector<std::vector<std::string>> rows;
-  for (const auto& half : kHalves)
-    for (const auto& category : kCategories)
+  for (const auto& half : split_halves())
+    for (const auto& category : split_categories())
       for (const auto& v : what.variants) {
         const auto it = by_group.find({half, category, v});
         if (it == by_group.end()) continue;

@@ -31,6 +31,14 @@ struct SplitTables {
 /// split (ctx.halves empty) does nothing and returns "".
 std::string split_tables(ExperimentContext& ctx, const SplitTables& what);
 
+/// The halves in table order ("tuning", "held").
+const std::vector<std::string>& split_halves();
+/// The category rows of a split table: each category, and "rotational+linear", the two the
+/// thresholds are stated on, together.
+const std::vector<std::string>& split_categories();
+/// Whether an object of `category` belongs to the row `group` of split_categories().
+bool in_split_group(const std::string& category, const std::string& group);
+
 /// `columns` with `half` and `category` after `trial` when the run has a split; unchanged otherwise.
 std::vector<std::string> split_columns(const ExperimentContext& ctx, std::vector<std::string> columns);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "grasp/grasp.hpp"
 #include "grasp/grasp_internal.hpp"
@@ -23,42 +24,58 @@ Pose sample_calibration_error(RandomStream& rng, const ExecutionOptions& options
   return translate * about_T * rotate * about_T.inverse();
 }
 
+namespace {
+
+/// The executed grasp: `planned` moved by `error`, the jaws at the planned opening (the full
+/// aperture when none is planned), and where each jaw first meets the object on the closing line
+/// (the outermost crossing on its side).
+struct Jaws {
+  Pose world_T_tcp;
+  Vec3 centre, closing;
+  double opening = 0.0;
+  std::optional<LineCrossing> minus, plus;
+};
+
+Jaws close_jaws(const Grasp& planned, const CollisionMesh& truth, const GripperGeometry& gripper, const Pose& error) {
+  Jaws j;
+  j.world_T_tcp = error * planned.world_T_tcp();
+  j.centre = j.world_T_tcp.translation();
+  j.closing = j.world_T_tcp.linear().col(1);
+  j.opening = planned.opening > 0.0 ? planned.opening : gripper.max_aperture;
+  for (const LineCrossing& h : truth.crossings(j.centre, j.closing, -0.5 * j.opening, 0.5 * j.opening)) {
+    if (h.t < 0.0 && !j.minus) j.minus = h;
+    if (h.t > 0.0) j.plus = h;
+  }
+  return j;
+}
+
+}  // namespace
+
 Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const Vec3& com, const Obstacles& obstacles,
                         const GripperGeometry& gripper, const ExecutionOptions& options, const Pose& error) {
   Execution e;
-  const Pose T = error * planned.world_T_tcp();
-  const Vec3 centre = T.translation();
-  const Vec3 closing = T.linear().col(1);
-  const double opening = planned.opening > 0.0 ? planned.opening : gripper.max_aperture;
-
+  const Jaws j = close_jaws(planned, truth, gripper, error);
   // 1. Open and approach: any contact before the jaws close is premature.
-  switch (swept_gripper_collision(gripper, T, opening, options.approach_sweep, &truth, obstacles)) {
+  switch (swept_gripper_collision(gripper, j.world_T_tcp, j.opening, options.approach_sweep, &truth, obstacles)) {
     case Verdict::collision_object: e.failure = "contact while approaching the object"; return e;
     case Verdict::collision_table: e.failure = "contact while approaching the table"; return e;
     case Verdict::collision_clutter: e.failure = "contact while approaching clutter"; return e;
     default: break;
   }
   // 2. Close: each jaw stops at the first material it meets on the closing line.
-  const auto hits = truth.crossings(centre, closing, -0.5 * opening, 0.5 * opening);
-  const LineCrossing* minus = nullptr;
-  const LineCrossing* plus = nullptr;
-  for (const LineCrossing& h : hits) {
-    if (h.t < 0.0 && !minus) minus = &h;
-    if (h.t > 0.0) plus = &h;
-  }
-  if (!minus || !plus) {
+  if (!j.minus || !j.plus) {
     e.failure = "a finger missed the object";
     return e;
   }
-  e.width = plus->t - minus->t;
+  e.width = j.plus->t - j.minus->t;
   // 3. Friction: both contact normals within the cone about the closing line.
-  if (!within_cone(minus->normal, -closing, options.friction) || !within_cone(plus->normal, closing, options.friction)) {
+  if (!within_cone(j.minus->normal, -j.closing, options.friction) || !within_cone(j.plus->normal, j.closing, options.friction)) {
     e.failure = "contacts outside the friction cone";
     return e;
   }
   // 4. Lift: gravity's moment about the contact axis must not turn the object out of the jaws.
-  const Vec3 p = centre + 0.5 * (minus->t + plus->t) * closing;
-  e.moment_arm = gravity_lever(com, p, closing);
+  const Vec3 p = j.centre + 0.5 * (j.minus->t + j.plus->t) * j.closing;
+  e.moment_arm = gravity_lever(com, p, j.closing);
   if (e.moment_arm > options.max_moment_arm) {
     e.failure = "the object would pivot out";
     return e;
@@ -70,18 +87,8 @@ Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const 
 ForceClosure force_closure(const Grasp& planned, const CollisionMesh& truth, const GripperGeometry& gripper,
                            const Pose& error) {
   ForceClosure f;
-  const Pose T = error * planned.world_T_tcp();
-  const Vec3 centre = T.translation();
-  const Vec3 closing = T.linear().col(1);
-  const double opening = planned.opening > 0.0 ? planned.opening : gripper.max_aperture;
-  const auto hits = truth.crossings(centre, closing, -0.5 * opening, 0.5 * opening);
-  const LineCrossing* minus = nullptr;
-  const LineCrossing* plus = nullptr;
-  for (const LineCrossing& h : hits) {
-    if (h.t < 0.0 && !minus) minus = &h;
-    if (h.t > 0.0) plus = &h;
-  }
-  if (!minus || !plus) return f;
+  const Jaws j = close_jaws(planned, truth, gripper, error);
+  if (!j.minus || !j.plus) return f;
   f.contact = true;
   // Contact i's inward normal −n_i must lie within atan(μ) of the line toward the other contact:
   // along the closing line, +closing at the − contact and −closing at the + contact.
@@ -90,7 +97,7 @@ ForceClosure force_closure(const Grasp& planned, const CollisionMesh& truth, con
     if (c <= 0.0) return std::numeric_limits<double>::infinity();
     return std::sqrt(std::max(0.0, 1.0 - c * c)) / c;
   };
-  f.mu_needed = std::max(needed(minus->normal, closing), needed(plus->normal, -closing));
+  f.mu_needed = std::max(needed(j.minus->normal, j.closing), needed(j.plus->normal, -j.closing));
   for (int k = 1; k <= 12; ++k)
     if (0.1 * k + 1e-12 >= f.mu_needed) {
       f.mu_grid = 0.1 * k;

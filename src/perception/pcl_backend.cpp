@@ -58,28 +58,32 @@ Vec3 toward(const Vec3& p, const Vec3& viewpoint) {
 
 }  // namespace
 
-CloudScale measure_cloud_scale(const std::vector<Vec3>& points, int neighbours) {
-  if (neighbours < 3) throw std::invalid_argument("measure_cloud_scale: neighbours must be >= 3, got " + std::to_string(neighbours));
-  const int kPlaneNeighbours = neighbours;
+namespace {
+
+/// A cloud shifted to its mean (float precision where PCL accumulates) with its kd-tree, built once
+/// for every neighbourhood size measured on it.
+struct IndexedCloud {
+  Vec3 origin;
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  explicit IndexedCloud(const std::vector<Vec3>& points) : origin(mean_of(points)) { tree.setInputCloud(to_pcl(points, origin)); }
+};
+
+CloudScale scale_of(const IndexedCloud& indexed, const std::vector<Vec3>& points, int neighbours) {
   constexpr std::size_t kMaxSamples = 2000;
   CloudScale scale;
-  if (points.size() < std::size_t(kPlaneNeighbours)) return scale;
-  const Vec3 origin = mean_of(points);
-  const auto cloud = to_pcl(points, origin);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
+  if (points.size() < std::size_t(neighbours)) return scale;
   const std::size_t stride = (points.size() + kMaxSamples - 1) / kMaxSamples;
   std::vector<double> spacing, residual;
   std::vector<int> index;
   std::vector<float> squared;
   for (std::size_t i = 0; i < points.size(); i += stride) {
-    if (tree.nearestKSearch(int(i), kPlaneNeighbours, index, squared) < kPlaneNeighbours) continue;
+    if (indexed.tree.nearestKSearch(int(i), neighbours, index, squared) < neighbours) continue;
     Vec3 mean = Vec3::Zero();
-    for (int j : index) mean += points[std::size_t(j)] - origin;
+    for (int j : index) mean += points[std::size_t(j)] - indexed.origin;
     mean /= double(index.size());
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (int j : index) {
-      const Vec3 d = points[std::size_t(j)] - origin - mean;
+      const Vec3 d = points[std::size_t(j)] - indexed.origin - mean;
       cov += d * d.transpose();
     }
     cov /= double(index.size());
@@ -102,6 +106,14 @@ CloudScale measure_cloud_scale(const std::vector<Vec3>& points, int neighbours) 
   return scale;
 }
 
+}  // namespace
+
+CloudScale measure_cloud_scale(const std::vector<Vec3>& points, int neighbours) {
+  if (neighbours < 3) throw std::invalid_argument("measure_cloud_scale: neighbours must be >= 3, got " + std::to_string(neighbours));
+  if (points.size() < std::size_t(neighbours)) return CloudScale{};
+  return scale_of(IndexedCloud(points), points, neighbours);
+}
+
 int normal_neighbours_for(const CloudScale& scale, std::size_t point_count) {
   constexpr double kTilt = 0.05;  // rad: the PCA normal's expected tilt under the noise
   constexpr int kMin = 10, kMax = 200;
@@ -114,7 +126,9 @@ int normal_neighbours_for(const CloudScale& scale, std::size_t point_count) {
 int choose_normal_neighbours(const std::vector<Vec3>& points) {
   constexpr int kFirst = 30, kRounds = 3, kMaxMeasure = 1000;
   constexpr double kMeasureRadius = 0.0075;  // m: 30 neighbours of a real capture's 2.5 mm grid
-  CloudScale scale = measure_cloud_scale(points, kFirst);
+  if (points.size() < std::size_t(kFirst)) return normal_neighbours_for(CloudScale{}, points.size());
+  const IndexedCloud indexed(points);
+  CloudScale scale = scale_of(indexed, points, kFirst);
   if (!(scale.spacing > 0.0)) return normal_neighbours_for(scale, points.size());
   // Measure the noise over at least a disc of kMeasureRadius: a denser cloud's 30 neighbours can
   // lie within one of a disparity sensor's depth steps (about 3 mm at 1 m), where they are exactly
@@ -122,14 +136,14 @@ int choose_normal_neighbours(const std::vector<Vec3>& points) {
   int measured_at = int(std::min<double>(kMaxMeasure, std::ceil(M_PI * kMeasureRadius * kMeasureRadius /
                                                                   (scale.spacing * scale.spacing))));
   measured_at = std::min<int>(measured_at, int(points.size()));
-  if (measured_at > kFirst) scale = measure_cloud_scale(points, measured_at);
+  if (measured_at > kFirst) scale = scale_of(indexed, points, measured_at);
   else measured_at = kFirst;
   int k = normal_neighbours_for(scale, points.size());
   for (int round = 0; round < kRounds && k > measured_at; ++round) {
     // Noise comparable to the neighbourhood's radius is under-measured there (the nearest points
     // in 3-D are those displaced alike): measure again over the neighbourhood just chosen.
     measured_at = k;
-    scale = measure_cloud_scale(points, k);
+    scale = scale_of(indexed, points, k);
     const int next = normal_neighbours_for(scale, points.size());
     if (next <= k) break;
     k = next;

@@ -165,13 +165,17 @@ std::vector<double> axis_gaps(const std::vector<Vec2>& profile) {
   return gaps;
 }
 
-}  // namespace
+/// Volume of a convex hull from its outward faces (divergence theorem).
+double hull_volume(const std::vector<std::array<Vec3, 3>>& faces) {
+  double v = 0.0;
+  for (const auto& f : faces) v += f[0].dot(f[1].cross(f[2]));
+  return v / 6.0;
+}
 
-ModelQuality model_quality(const std::vector<ConvexPiece>& pieces, const Mesh& mesh, const io::ObjectSpec& spec,
-                           RandomStream& rng, std::size_t samples) {
+ModelQuality quality_of(const std::vector<ConvexPiece>& pieces, const std::vector<std::vector<std::array<Vec3, 3>>>& faces,
+                        const Mesh& mesh, const io::ObjectSpec& spec, RandomStream& rng, std::size_t samples) {
   ModelQuality q;
   q.mesh_volume = std::abs(signed_volume(mesh));
-  const auto faces = hull_faces(pieces);
   std::vector<Halfspaces> hulls(pieces.size());
   Box3 all;
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -238,9 +242,17 @@ ModelQuality model_quality(const std::vector<ConvexPiece>& pieces, const Mesh& m
   return q;
 }
 
+}  // namespace
+
+double convex_volume(const ConvexPiece& piece) { return hull_volume(hull_faces({piece}).front()); }
+
+ModelQuality model_quality(const std::vector<ConvexPiece>& pieces, const Mesh& mesh, const io::ObjectSpec& spec,
+                           RandomStream& rng, std::size_t samples) {
+  return quality_of(pieces, hull_faces(pieces), mesh, spec, rng, samples);
+}
+
 PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh) {
   PhysicsModel m;
-  m.mesh_volume = std::abs(signed_volume(mesh));
   if (spec.procedural && spec.procedural->kind == "revolve") {
     // The procedural mesh is the revolved profile shifted to rest on z = 0 (io::build_procedural_mesh).
     double z_min = std::numeric_limits<double>::infinity();
@@ -267,15 +279,17 @@ PhysicsModel physics_model(const io::ObjectSpec& spec, const Mesh& mesh) {
     }
     m.pieces = {ConvexPiece{mesh.vertices}};
   }
-  for (const ConvexPiece& p : m.pieces) m.volume += convex_volume(p);
+  // One compile gives every hull: their volume and the quality test's half-spaces.
+  const auto faces = hull_faces(m.pieces);
+  for (const auto& f : faces) m.volume += hull_volume(f);
   RandomStream rng(StreamKey{1, "physics", spec.full_name(), "-", 0, "quality"});
-  m.quality = model_quality(m.pieces, mesh, spec, rng);
+  m.quality = quality_of(m.pieces, faces, mesh, spec, rng, 50000);
   if (!m.quality.passes) {
     m.reason = fmt::format("no physics model: its {} convex piece{} hold {:.0f} ml against the mesh's {:.0f} ml "
                            "({:+.1f} %, at most 3 %), their outer boundary lies {:.1f} mm from it at the 95th "
                            "percentile (at most 2 mm){}",
                            m.pieces.size(), m.pieces.size() == 1 ? "" : "s", m.quality.union_volume * 1e6,
-                           m.mesh_volume * 1e6, 100 * m.quality.volume_error, m.quality.boundary_p95 * 1e3,
+                           m.quality.mesh_volume * 1e6, 100 * m.quality.volume_error, m.quality.boundary_p95 * 1e3,
                            m.quality.probes_outside ? "" : ", and they close a cavity");
     m.pieces.clear();
   }

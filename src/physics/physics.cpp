@@ -60,6 +60,24 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+
+/// Compiles MJCF text as the one file of a heap-allocated virtual file system (mjVFS is 2 MB; this
+/// MuJoCo has no mj_loadXMLString); the error handlers are installed first.
+/// \throws MujocoError naming `what` when it does not compile.
+ModelPtr load_model(const std::string& xml, const std::string& what) {
+  install_handlers();
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  const char* file = "model.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, int(xml.size())) != 0) throw MujocoError("MuJoCo: cannot allocate the VFS file");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], xml.data(), xml.size());
+  char error[1000] = "";
+  ModelPtr m(mj_loadXML(file, vfs.get(), error, sizeof error));
+  if (!m) throw MujocoError("MuJoCo cannot compile " + what + ": " + error);
+  return m;
+}
+
 std::string number(double x) { return fmt::format("{:.9g}", x); }
 std::string vec(const Vec3& v) { return number(v.x()) + " " + number(v.y()) + " " + number(v.z()); }
 std::string quat(const Pose& T) {
@@ -210,20 +228,13 @@ std::vector<std::vector<std::array<Vec3, 3>>> hull_faces(const std::vector<Conve
   body.pieces = pieces;
   body.mass = 1.0;
   check_body(body, "the pieces", true);
-  install_handlers();
   std::string xml = "<mujoco>\n  <asset>\n";
   for (std::size_t k = 0; k < pieces.size(); ++k) xml += mesh_asset(fmt::format("piece_{}", k), pieces[k]);
   xml += "  </asset>\n  <worldbody>\n";
   for (std::size_t k = 0; k < pieces.size(); ++k)
     xml += fmt::format("    <geom name=\"piece_{0}\" type=\"mesh\" mesh=\"piece_{0}\"/>\n", k);
   xml += "  </worldbody>\n</mujoco>\n";
-  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), "hulls.xml", int(xml.size())) != 0) throw std::runtime_error("MuJoCo: cannot allocate the VFS file");
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "hulls.xml")], xml.data(), xml.size());
-  char error[1000] = "";
-  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML("hulls.xml", vfs.get(), error, sizeof error));
-  if (!m) throw std::runtime_error(std::string("MuJoCo: the pieces do not compile: ") + error);
+  const ModelPtr m = load_model(xml, "the pieces");
   std::vector<std::vector<std::array<Vec3, 3>>> out(pieces.size());
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     const int geom = int(k), mesh = m->geom_dataid[geom];
@@ -253,25 +264,6 @@ std::vector<std::vector<std::array<Vec3, 3>>> hull_faces(const std::vector<Conve
   return out;
 }
 
-double convex_volume(const ConvexPiece& piece) {
-  RigidBody body;
-  body.pieces = {piece};
-  body.mass = 1.0;
-  check_body(body, "the piece", true);
-  install_handlers();
-  const std::string xml = "<mujoco>\n  <compiler exactmeshinertia=\"true\"/>\n  <asset>\n" + mesh_asset("piece", piece) +
-                          "  </asset>\n  <worldbody>\n    <body>\n      <freejoint/>\n"
-                          "      <geom type=\"mesh\" mesh=\"piece\" density=\"1000\"/>\n    </body>\n  </worldbody>\n</mujoco>\n";
-  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), "piece.xml", int(xml.size())) != 0) throw std::runtime_error("MuJoCo: cannot allocate the VFS file");
-  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "piece.xml")], xml.data(), xml.size());
-  char error[1000] = "";
-  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML("piece.xml", vfs.get(), error, sizeof error));
-  if (!m) throw std::runtime_error(std::string("MuJoCo: the piece does not compile: ") + error);
-  return m->body_mass[1] / 1000.0;
-}
-
 TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,
                             double opening, const PhysicsOptions& o) {
   const auto start = std::chrono::steady_clock::now();
@@ -280,7 +272,6 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
   check_finite(world_T_tcp, "the grasp pose");
   if (!(opening > 0.0 && opening <= g.max_aperture + 1e-12))
     throw std::invalid_argument(fmt::format("simulate_grasp: opening {} m outside (0, {}]", opening, g.max_aperture));
-  install_handlers();
 
   TrialOutcome out;
   std::string warnings;
@@ -289,16 +280,7 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
     ~Reset() { t_warnings = nullptr; }
   } reset;
   try {
-    // The model: MJCF text as the one file of a heap-allocated VFS (mjVFS is 2 MB).
-    const std::string xml = scene_mjcf(scene, g, world_T_tcp, opening, o);
-    std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
-    mj_defaultVFS(vfs.get());
-    const char* file = "scene.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), file, int(xml.size())) != 0) throw MujocoError("MuJoCo: cannot allocate the VFS file");
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file)], xml.data(), xml.size());
-    char error[1000] = "";
-    std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(file, vfs.get(), error, sizeof error));
-    if (!m) throw MujocoError(std::string("MuJoCo: the scene does not compile: ") + error);
+    const ModelPtr m = load_model(scene_mjcf(scene, g, world_T_tcp, opening, o), "the scene");
     // The object's mass: uniform density, so mass and inertia scale together.
     const int object = mj_name2id(m.get(), mjOBJ_BODY, "object");
     const double scale = scene.object.mass / m->body_mass[object];
@@ -346,7 +328,6 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
     };
     auto object_position = [&]() { return Vec3(d->xpos[3 * object], d->xpos[3 * object + 1], d->xpos[3 * object + 2]); };
     const int tcp = mj_name2id(m.get(), mjOBJ_BODY, "tcp");
-    auto tcp_position = [&]() { return Vec3(d->xpos[3 * tcp], d->xpos[3 * tcp + 1], d->xpos[3 * tcp + 2]); };
     auto pose_of = [&](int body) {
       Pose T = Pose::Identity();
       const mjtNum* R = d->xmat + 9 * body;
@@ -356,8 +337,6 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
       return T;
     };
     auto record = [&]() {
-      out.object_positions.push_back(object_position());
-      out.tcp_positions.push_back(tcp_position());
       out.frames.push_back({pose_of(object), pose_of(tcp),
                             opening - d->qpos[m->jnt_qposadr[jnt_finger[0]]] - d->qpos[m->jnt_qposadr[jnt_finger[1]]]});
     };
@@ -405,8 +384,8 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
       slow = still ? slow + o.timestep : 0.0;
       if (slow >= o.stall_time) break;
     }
-    out.closed_width = opening - d->qpos[m->jnt_qposadr[jnt_finger[0]]] - d->qpos[m->jnt_qposadr[jnt_finger[1]]];
     record();
+    out.closed_width = out.frames.back().opening;
     const bool touching_closed = finger_touches(0) && finger_touches(1);
     const bool hit_before_lift = hit_table || hit_clutter;
     // 4. Lift along world z, 5. hold.

@@ -108,13 +108,9 @@ struct TrialOutcome {
   double closed_width = 0.0;           ///< m between the finger pads when the closing ended
   double simulated_s = 0.0;            ///< simulated time
   double wall_ms = 0.0;                ///< compile + simulation
-  /// Object position (world, m) after each stage: settled, approached, closed, lifted, held.
-  std::vector<Vec3> object_positions;
-  /// The TCP's position (world, m) after the same stages.
-  std::vector<Vec3> tcp_positions;
-  /// The scene after the same stages, for figures: the object's pose (its body frame, as
-  /// PhysicsScene::object.world_T_body), the TCP's pose and the distance between the fingers'
-  /// inner faces.
+  /// The scene after each stage (settled, approached, closed, lifted, held): the object's pose
+  /// (its body frame, as PhysicsScene::object.world_T_body), the TCP's pose and the distance
+  /// between the fingers' inner faces.
   struct Frame {
     Pose world_T_object = Pose::Identity();
     Pose world_T_tcp = Pose::Identity();
@@ -136,7 +132,7 @@ struct TrialOutcome {
 /// \return pieces in the profile's frame (axis z).
 std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int segments);
 
-/// Volume (m³) of a piece's convex hull (computed by MuJoCo's mesh compiler).
+/// Volume (m³) of a piece's convex hull (the hull MuJoCo builds, `hull_faces`).
 double convex_volume(const ConvexPiece& piece);
 
 /// \brief The faces of each piece's convex hull as MuJoCo builds it (its collision geometry):
@@ -168,7 +164,6 @@ ModelQuality model_quality(const std::vector<ConvexPiece>& pieces, const Mesh& m
 struct PhysicsModel {
   std::vector<ConvexPiece> pieces;  ///< object frame; empty when `reason` is set
   double volume = 0.0;              ///< m³ of the pieces (disjoint: their sum)
-  double mesh_volume = 0.0;         ///< m³ enclosed by the object's mesh
   std::string reason;               ///< "" when simulated; else why not ("no physics model: ...")
   ModelQuality quality;             ///< the pieces against the mesh (model_quality)
 };

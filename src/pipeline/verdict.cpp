@@ -122,7 +122,8 @@ Json polygon_json(const std::vector<Vec2>& polygon) {
 
 }  // namespace
 
-/// Convex hull of 2-D points (Andrew's monotone chain), counter-clockwise.
+/// Convex hull of 2-D points (Andrew's monotone chain), counter-clockwise. In double precision:
+/// OpenCV's convexHull and minAreaRect take float points (0.1 µm steps at a metre).
 namespace {
 std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });

@@ -114,10 +114,10 @@ TEST(RevolvedPieces, HoldTheMeshVolumeAndLeaveTheCavityOpen) {
     const io::ObjectSpec& spec = household(name);
     const PhysicsModel model = physics_model(spec, io::build_procedural_mesh(spec));
     ASSERT_TRUE(model.reason.empty()) << name << ": " << model.reason;
-    EXPECT_LT(model.volume, model.mesh_volume) << name;  // chords lie inside
-    EXPECT_GT(model.volume, (1.0 - 0.0114) * model.mesh_volume) << name;
+    EXPECT_LT(model.volume, model.quality.mesh_volume) << name;  // chords lie inside
+    EXPECT_GT(model.volume, (1.0 - 0.0114) * model.quality.mesh_volume) << name;
     std::printf("%s: %zu pieces, %.2f ml (mesh %.2f ml)\n", name.c_str(), model.pieces.size(), model.volume * 1e6,
-                model.mesh_volume * 1e6);
+                model.quality.mesh_volume * 1e6);
   }
   EXPECT_EQ(physics_model(household("apple"), io::build_procedural_mesh(household("apple"))).pieces.size(), 1u);
   // The quality test: every exact model passes, with its cavity probes outside.
@@ -197,8 +197,8 @@ TEST(SimulateGrasp, AHandDrivenIntoTheTableStopsThere) {
   const TrialOutcome t = simulate_grasp(scene, gripper, top_grasp(Vec3(0.3, 0.0, -0.03)), 0.07);
   EXPECT_FALSE(t.success);
   EXPECT_EQ(t.failure, "the hand hit the table");
-  ASSERT_GE(t.tcp_positions.size(), 2u);
-  const double tips = t.tcp_positions[1].z() - gripper.tip_depth;
+  ASSERT_GE(t.frames.size(), 2u);
+  const double tips = t.frames[1].world_T_tcp.translation().z() - gripper.tip_depth;
   EXPECT_GT(tips, -0.003);
   EXPECT_LT(tips, 0.003);
 }
@@ -215,7 +215,7 @@ TEST(SimulateGrasp, AFingerMeetingTheCanOnTheWayPushesIt) {
   EXPECT_GT(side.approach_displacement, 0.005) << side.failure;
   const TrialOutcome lid = simulate_grasp(scene, gripper, top_grasp(Vec3(0.4, 0.035, 0.09)), 0.07);
   EXPECT_LT(lid.approach_displacement, 0.001) << lid.failure;
-  EXPECT_GT(lid.tcp_positions[1].z() - gripper.tip_depth, 0.12 - 0.003);  // stopped on the lid
+  EXPECT_GT(lid.frames[1].world_T_tcp.translation().z() - gripper.tip_depth, 0.12 - 0.003);  // stopped on the lid
   std::printf("pushed sideways %.1f mm (%s); on the lid %.2f mm (%s)\n", side.approach_displacement * 1e3,
               side.success ? "lifted" : side.failure.c_str(), lid.approach_displacement * 1e3,
               lid.success ? "lifted" : lid.failure.c_str());
@@ -228,8 +228,11 @@ TEST(SimulateGrasp, IsDeterministic) {
   const grasp::GripperGeometry gripper;
   const Pose grasp = side_grasp(Vec3(0.4, 0.05, 0.08));
   const TrialOutcome a = simulate_grasp(scene, gripper, grasp, 0.07), b = simulate_grasp(scene, gripper, grasp, 0.07);
-  ASSERT_EQ(a.object_positions.size(), b.object_positions.size());
-  for (std::size_t i = 0; i < a.object_positions.size(); ++i) EXPECT_EQ(a.object_positions[i], b.object_positions[i]);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(a.frames[i].world_T_object.matrix(), b.frames[i].world_T_object.matrix());
+    EXPECT_EQ(a.frames[i].world_T_tcp.matrix(), b.frames[i].world_T_tcp.matrix());
+  }
   EXPECT_EQ(a.failure, b.failure);
   EXPECT_TRUE(a.success) << a.failure;
 }
