@@ -110,6 +110,7 @@ class ExperimentContext {
   void set_journal(const fs::path& path, const std::string& header_line, bool truncate, results::Json stamp);
   /// Only trials whose index in each run_trials call is `index - 1` modulo `count`.
   void set_shard(int index, int count) { shard_index_ = index, shard_count_ = count; }
+  bool sharded() const { return shard_count_ > 1; }
 
   std::vector<results::TrialRecord> records;
   std::vector<results::SummaryEntry> summaries;
@@ -169,6 +170,9 @@ struct Experiment {
   /// Reads `objects` and loads their meshes before the work; false for an experiment that brings
   /// its own (captures: the views of a folder).
   bool uses_objects = true;
+  /// When set and true for a config, the experiment reads `objects`, `locations` and `trials` after
+  /// all, whatever the two flags say (captures that simulate their own folder first).
+  std::function<bool(const io::ConfigSection&)> simulates_scene = nullptr;
 };
 
 const std::vector<Experiment>& experiments();

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "app/experiments.hpp"
+#include "app/figures.hpp"
 #include "app/sim_config.hpp"
 #include "app/split_tables.hpp"
 #include "eval/eval.hpp"
@@ -57,10 +58,10 @@ struct CapturesSettings {
   std::size_t eval_samples = 20000;
 };
 
-/// The views of a capture folder, by (object, index).
-std::vector<CaptureView> list_views(const fs::path& folder, const io::ConfigSection& where) {
+/// The views of a capture folder, by (object, index); none when `folder` is not a folder.
+std::vector<CaptureView> list_views(const fs::path& folder) {
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) where.fail("folder", "'" + folder.string() + "' is not a folder");
+  if (!fs::is_directory(folder, ec)) return {};
   static const std::regex name(R"(^(.+)_([0-9]{1,6})\.(pcd|ply)$)");
   std::vector<CaptureView> views;
   for (const auto& e : fs::directory_iterator(folder, ec)) {
@@ -79,7 +80,6 @@ std::vector<CaptureView> list_views(const fs::path& folder, const io::ConfigSect
   std::sort(views.begin(), views.end(), [](const CaptureView& a, const CaptureView& b) {
     return std::tie(a.object, a.index, a.cloud) < std::tie(b.object, b.index, b.cloud);
   });
-  if (views.empty()) where.fail("folder", "'" + folder.string() + "' holds no NAME_K.pcd or NAME_K.ply views");
   return views;
 }
 
@@ -112,6 +112,58 @@ Pose pose_of(const io::ConfigSection& s, const std::string& key) {
   T.linear() = R;
   T.translation() = M.topRightCorner<3, 1>();
   return T;
+}
+
+/// The rigid transform taking the view's frame to the table's: the plane z = 0 with +z its normal
+/// (toward the sensor), the origin under `centre` — the frame the figures draw the table in.
+Pose table_frame(const Plane& table, const Vec3& centre) {
+  const Vec3 z = table.normal.normalized();
+  const Vec3 x = z.unitOrthogonal();
+  Eigen::Matrix3d R;
+  R.row(0) = x.transpose();
+  R.row(1) = z.cross(x).transpose();
+  R.row(2) = z.transpose();
+  Pose T = Pose::Identity();
+  T.linear() = R;
+  T.translation() = -R * (centre - table.signed_distance(centre) * z);
+  return T;
+}
+
+/// The view's figure: its points (blue), the completion (orange) and the table, from the sensor and
+/// from the side (a quarter turn about the table normal, a little above).
+void add_view_figure(ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v, const std::string& method,
+                     const Cloud& cloud, const Plane& table, const pipeline::Completion& c) {
+  const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
+  const Box3 seen = bounding_box(cloud.points);
+  const Pose T = table_frame(table, seen.center());
+  std::vector<Vec3> points;
+  for (const Vec3& p : cloud.points) points.push_back(T * p);
+  Box3 box = bounding_box(points);
+  SceneFigure f;
+  f.width = 640;
+  f.height = 480;
+  if (!c.mesh.empty()) {
+    f.meshes.emplace_back(transformed(c.mesh, T), colours::completion);
+  } else if (!shape.empty()) {
+    std::vector<Vec3> completed;
+    for (const Vec3& p : shape) completed.push_back(T * p), box.extend(completed.back());
+    f.points.emplace_back(std::move(completed), colours::completion);
+  }
+  for (const Vec3& p : c.mesh.vertices) box.extend(T * p);
+  f.points.emplace_back(std::move(points), colours::observed);
+  f.focus = box.center();
+  f.radius = 0.5 * box.extents().maxCoeff() + 0.02;
+  const Vec3 sensor = T * s.viewpoint - f.focus;
+  f.direction = sensor.norm() > 1e-9 ? sensor : Vec3::UnitZ();
+  std::vector<Image<report::Rgb>> panels{render_scene(f)};
+  const Vec3 level(sensor.x(), sensor.y(), 0.0);
+  const Vec3 side = level.norm() > 1e-9 ? Vec3(-level.y(), level.x(), 0.0).normalized() : Vec3::UnitX();
+  f.direction = side + Vec3(0, 0, 0.35);
+  panels.push_back(render_scene(f));
+  ctx.add_figure("Views", report::side_by_side(panels), fmt::format("captures_{}_{}_{}.png", io::safe_file_stem(v.object), v.index, method),
+                 fmt::format("{} view {}, {}: observed points (blue), completion (orange, {}), the table; from the sensor "
+                             "and from the side",
+                             v.object, v.index, method, pipeline::StatusToString(c.status)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -162,6 +214,7 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
   r.set("completion_ms", c.times.total_ms);
   r.status = pipeline::StatusToString(c.status);
   r.reason = c.reason;
+  if (ctx.report()) add_view_figure(ctx, s, v, method, cloud, *table, c);
   if (!c.completed_shape() || method == "visible-only") return r;
   const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
   const Vec3 size = pipeline::footprint_size(shape, *table);
@@ -347,33 +400,15 @@ std::string markdown(ExperimentContext& ctx, const CapturesSettings& s) {
          results::markdown_table(header, rows);
 }
 
-std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection& config) {
-  CapturesSettings s;
-  const io::ConfigSection c = config.section("captures", "a folder of segmented views with their table planes");
-  s.folder = c.file_path("folder", "", "folder of NAME_K.pcd / NAME_K.ply views with NAME_K.txt table planes (required)");
-  if (s.folder.empty()) c.fail("folder", "is required: the capture folder");
-  const std::string units = c.string("units", "m", "units of the clouds and planes: m, cm or mm", {"m", "cm", "mm"});
-  s.metres_per_unit = io::metres_per_unit(io::parse_length_unit(units));
-  const std::vector<double> vp = c.numbers("viewpoint", {0, 0, 0}, "sensor position in the clouds' frame (Kinect clouds: the origin)");
-  if (vp.size() != 3) c.fail("viewpoint", "expected [x, y, z]");
-  s.viewpoint = Vec3(vp[0], vp[1], vp[2]) * s.metres_per_unit;
-  s.table_mode = c.string("table", "plane", "plane: each view's NAME_K.txt (a view without one is a failed row); "
-                          "lowest-point: guess the plane through the lowest point along `up` where the file is missing",
-                          {"plane", "lowest-point"});
-  const std::vector<double> up = c.numbers("up", {0, -1, 0}, "up direction for table: lowest-point (camera frame: -y)");
-  if (up.size() != 3 || Vec3(up[0], up[1], up[2]).norm() < 1e-9) c.fail("up", "expected a non-zero [x, y, z]");
-  s.up = Vec3(up[0], up[1], up[2]);
-  s.methods = c.strings("methods", {"superquadric+symmetry", "superquadric", "extrusion"},
-                        "completion methods: " + pipeline::method_names());
-  for (const auto& m : s.methods) {
-    pipeline::Method parsed;
-    if (!pipeline::StringToMethod(m, &parsed)) c.fail("methods", "'" + m + "' is not one of " + pipeline::method_names());
+/// The folder's views, sizes.yaml and truth.yaml into `s`; InputError naming the file or the key.
+void load_folder(CapturesSettings& s) {
+  s.views = list_views(s.folder);
+  if (s.views.empty()) {
+    std::error_code ec;
+    throw InputError("captures.folder: '" + s.folder.string() +
+                     (fs::is_directory(s.folder, ec) ? "' holds no NAME_K.pcd or NAME_K.ply views" : "' is not a folder"));
   }
-  s.eval_samples = std::size_t(c.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
-  s.completion = pipeline::read_completion_spec(config);
-  const io::ConfigSection p = config.section("perception", "normal estimation of the views");
-  s.normal_neighbours = read_normal_neighbours(p);
-  s.views = list_views(s.folder, c);
+  s.objects.clear();
   for (const auto& v : s.views)
     if (s.objects.empty() || s.objects.back() != v.object) s.objects.push_back(v.object);
   std::error_code ec;
@@ -403,43 +438,101 @@ std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection
     }
     truth.check_no_unknown_keys();
   }
-  return [s](ExperimentContext& ctx) {
-    ctx.objects.clear();
-    std::vector<io::ObjectSpec> specs;
-    for (const auto& name : s.objects) {
-      LoadedObject o;
-      o.spec.dataset = "captures";
-      o.spec.name = name;
-      o.spec.truth.category = category_of(s, name);
-      specs.push_back(o.spec);
-      ctx.objects.push_back(std::move(o));
+}
+
+/// Every view × method of the folder, the summaries, captures.csv and captures.md.
+void run_captures(ExperimentContext& ctx, const CapturesSettings& s) {
+  ctx.objects.clear();
+  std::vector<io::ObjectSpec> specs;
+  for (const auto& name : s.objects) {
+    LoadedObject o;
+    o.spec.dataset = "captures";
+    o.spec.name = name;
+    o.spec.truth.category = category_of(s, name);
+    specs.push_back(o.spec);
+    ctx.objects.push_back(std::move(o));
+  }
+  ctx.halves = object_halves(specs, ctx.split);
+  std::vector<TrialSpec> trials;
+  std::map<std::pair<std::string, int>, const CaptureView*> by_key;
+  for (const auto& v : s.views) {
+    const std::size_t object = std::size_t(std::find(s.objects.begin(), s.objects.end(), v.object) - s.objects.begin());
+    by_key[{v.object, v.index}] = &v;
+    for (const auto& m : s.methods) trials.push_back(TrialSpec{object, "-", v.index, m});
+  }
+  ctx.run_trials(trials, [&](const TrialSpec& t) {
+    return capture_trial(ctx, s, *by_key.at({s.objects[t.object], t.trial}), t.variant);
+  });
+  for (const auto& method : s.methods) {
+    std::vector<TrialRecord> subset;
+    for (const auto& r : ctx.records)
+      if (r.text("method") == method) subset.push_back(r);
+    for (const char* metric : {"size_error_max", "size_error_mean", "height_ratio", "fit_to_observed_mm", "accuracy_mm", "completeness_mm", "fscore_5mm"}) {
+      auto e = results::summarize(subset, method, metric, "mean");
+      if (e.count) ctx.summaries.push_back(e);
     }
-    ctx.halves = object_halves(specs, ctx.split);
-    std::vector<TrialSpec> trials;
-    std::map<std::pair<std::string, int>, const CaptureView*> by_key;
-    for (const auto& v : s.views) {
-      const std::size_t object = std::size_t(std::find(s.objects.begin(), s.objects.end(), v.object) - s.objects.begin());
-      by_key[{v.object, v.index}] = &v;
-      for (const auto& m : s.methods) trials.push_back(TrialSpec{object, "-", v.index, m});
-    }
-    ctx.run_trials(trials, [&](const TrialSpec& t) {
-      return capture_trial(ctx, s, *by_key.at({s.objects[t.object], t.trial}), t.variant);
-    });
-    for (const auto& method : s.methods) {
-      std::vector<TrialRecord> subset;
-      for (const auto& r : ctx.records)
-        if (r.text("method") == method) subset.push_back(r);
-      for (const char* metric : {"size_error_max", "size_error_mean", "height_ratio", "fit_to_observed_mm", "accuracy_mm", "completeness_mm", "fscore_5mm"}) {
-        auto e = results::summarize(subset, method, metric, "mean");
-        if (e.count) ctx.summaries.push_back(e);
-      }
-      std::size_t suspect = 0, failed = 0;
-      for (const auto& r : subset) suspect += r.status == "suspect", failed += r.status == "failed";
-      ctx.summaries.push_back({method, "suspect_trials", "value", double(suspect), subset.size()});
-      ctx.summaries.push_back({method, "failed_trials", "value", double(failed), subset.size()});
-    }
-    ctx.write_output("captures.csv", results::to_csv(ctx.records, split_columns(ctx, kColumns)));
-    ctx.write_output("captures.md", markdown(ctx, s) + split_markdown(ctx, s));
+    std::size_t suspect = 0, failed = 0;
+    for (const auto& r : subset) suspect += r.status == "suspect", failed += r.status == "failed";
+    ctx.summaries.push_back({method, "suspect_trials", "value", double(suspect), subset.size()});
+    ctx.summaries.push_back({method, "failed_trials", "value", double(failed), subset.size()});
+  }
+  ctx.write_output("captures.csv", results::to_csv(ctx.records, split_columns(ctx, kColumns)));
+  ctx.write_output("captures.md", markdown(ctx, s) + split_markdown(ctx, s));
+}
+
+bool simulates_folder(const io::ConfigSection& config) {
+  return config.section("captures", "a folder of segmented views with their table planes")
+      .boolean("simulate", false, "simulate the folder first, as simulate's outputs.captures writes it (<out>/captures), "
+               "from the objects, locations, trials, camera, sensor and captures.cut_bottom_mm / voxel");
+}
+
+std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection& config) {
+  CapturesSettings s;
+  const io::ConfigSection c = config.section("captures", "a folder of segmented views with their table planes");
+  const bool simulate = simulates_folder(config);
+  s.folder = c.file_path("folder", "", "folder of NAME_K.pcd / NAME_K.ply views with NAME_K.txt table planes "
+                         "(required unless captures.simulate)");
+  if (simulate && !s.folder.empty()) c.fail("folder", "is not read with captures.simulate: true (the folder is <out>/captures)");
+  if (!simulate && s.folder.empty()) c.fail("folder", "is required: the capture folder (or captures.simulate: true)");
+  const std::string units = c.string("units", "m", "units of the clouds and planes: m, cm or mm", {"m", "cm", "mm"});
+  s.metres_per_unit = io::metres_per_unit(io::parse_length_unit(units));
+  const std::vector<double> vp = c.numbers("viewpoint", {0, 0, 0}, "sensor position in the clouds' frame (Kinect clouds: the origin)");
+  if (vp.size() != 3) c.fail("viewpoint", "expected [x, y, z]");
+  s.viewpoint = Vec3(vp[0], vp[1], vp[2]) * s.metres_per_unit;
+  s.table_mode = c.string("table", "plane", "plane: each view's NAME_K.txt (a view without one is a failed row); "
+                          "lowest-point: guess the plane through the lowest point along `up` where the file is missing",
+                          {"plane", "lowest-point"});
+  const std::vector<double> up = c.numbers("up", {0, -1, 0}, "up direction for table: lowest-point (camera frame: -y)");
+  if (up.size() != 3 || Vec3(up[0], up[1], up[2]).norm() < 1e-9) c.fail("up", "expected a non-zero [x, y, z]");
+  s.up = Vec3(up[0], up[1], up[2]);
+  s.methods = c.strings("methods", {"superquadric+symmetry", "superquadric", "extrusion"},
+                        "completion methods: " + pipeline::method_names());
+  for (const auto& m : s.methods) {
+    pipeline::Method parsed;
+    if (!pipeline::StringToMethod(m, &parsed)) c.fail("methods", "'" + m + "' is not one of " + pipeline::method_names());
+  }
+  s.eval_samples = std::size_t(c.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
+  s.completion = pipeline::read_completion_spec(config);
+  const io::ConfigSection p = config.section("perception", "normal estimation of the views");
+  s.normal_neighbours = read_normal_neighbours(p);
+  if (!simulate) {
+    if (!fs::is_directory(s.folder)) c.fail("folder", "'" + s.folder.string() + "' is not a folder");
+    load_folder(s);
+    return [s](ExperimentContext& ctx) { run_captures(ctx, s); };
+  }
+  if (units != "m" || vp != std::vector<double>{0, 0, 0})
+    c.fail(units != "m" ? "units" : "viewpoint", "is not read with captures.simulate: true (metres, the camera at the origin)");
+  auto simulation = prepare_simulated_captures(config);
+  return [s, simulation](ExperimentContext& ctx) mutable {
+    if (ctx.sharded()) throw InputError("captures.simulate: a sharded run would simulate part of the folder; simulate "
+                                        "it first (experiment simulate, outputs.captures: true) and shard captures on it");
+    simulation(ctx);
+    ctx.records.clear();  // the frames' rows are simulate.csv's; the run's rows are the views'
+    ctx.summaries.clear();
+    CapturesSettings folder = s;
+    folder.folder = ctx.out_dir() / "captures";
+    load_folder(folder);
+    run_captures(ctx, folder);
   };
 }
 
@@ -450,6 +543,7 @@ Experiment captures_experiment() {
                "completed as bench complete completes them: sizes across views, the table, fit; truth where known",
                false, prepare_captures};
   e.uses_objects = false;
+  e.simulates_scene = simulates_folder;
   return e;
 }
 

@@ -37,6 +37,12 @@ struct SimulateSettings {
   double capture_voxel = 0.0; ///< m, voxel grid of the capture clouds (0: none)
 };
 
+/// A trial's random stream, keyed by experiment `simulate` whichever experiment simulates (the
+/// captures experiment's captures.simulate): the same frames as `bench run` of simulate draws.
+RandomStream simulation_stream(const ExperimentContext& ctx, const TrialSpec& t, const std::string& stage) {
+  return RandomStream(StreamKey{ctx.seed(), "simulate", ctx.objects.at(t.object).spec.full_name(), t.location, t.trial, stage});
+}
+
 /// NAME_K's K: location index × trials + trial (unique per object in one run).
 int capture_index(const ExperimentContext& ctx, const TrialSpec& t) {
   const auto it = std::find(ctx.locations.begin(), ctx.locations.end(), t.location);
@@ -106,7 +112,7 @@ TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, cons
 
   Stopwatch sim_clock;
   const sim::RayCaster caster(scene);
-  const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, ctx.stream(t, "sensor"));
+  const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, s.sensor, simulation_stream(ctx, t, "sensor"));
   const double sim_ms = sim_clock.elapsed_ms();
 
   Stopwatch perception_clock;
@@ -170,7 +176,7 @@ TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, cons
 
 TrialRecord cut_trial(ExperimentContext& ctx, const SimulateSettings& s, const TrialSpec& t) {
   const LoadedObject& target = ctx.objects[t.object];
-  RandomStream rng = ctx.stream(t, "cut");
+  RandomStream rng = simulation_stream(ctx, t, "cut");
   Stopwatch sim_clock;
   const sim::CutView cut = sim::cut_view(target.mesh.mesh, s.cut, s.sensor.noise, s.sensor, s.camera, rng);
   const double sim_ms = sim_clock.elapsed_ms();
@@ -220,52 +226,75 @@ std::string markdown(ExperimentContext& ctx, const SimulateSettings& s) {
   return md;
 }
 
-std::function<void(ExperimentContext&)> prepare_simulate(const io::ConfigSection& config) {
+/// The capture folder's keys (`captures.cut_bottom_mm`, `captures.voxel`).
+void read_capture_keys(const io::ConfigSection& config, SimulateSettings& s) {
+  const io::ConfigSection cap = config.section("captures", "the capture folder simulate writes (outputs.captures)");
+  s.cut_bottom = cap.number("cut_bottom_mm", 0.0, "remove the object's points this close to the perceived table, mm "
+                            "(real segmented captures: 10)", 0.0, 100.0) * 1e-3;
+  s.capture_voxel = cap.number("voxel", 0.0, "voxel grid of the capture clouds, m (real captures: about 0.0025)", 0.0, 0.05);
+}
+
+/// The scene, sensor and perception keys every simulation reads.
+SimulateSettings read_scene_keys(const io::ConfigSection& config) {
   SimulateSettings s;
-  s.view = config.string("view", "kinect", "kinect: a simulated frame of the whole scene; cut: the paper's "
-                         "30 % surface patch (§V-A)", {"kinect", "cut"});
   s.camera = read_camera(config);
   s.sensor = read_sensor(config);
   s.cut = read_cut(config);
   s.perception = read_perception(config);
   s.clutter = read_clutter(config);
+  return s;
+}
+
+/// Every trial, the summaries, simulate.csv and simulate.md (and the capture folder's truth).
+void run_simulation(ExperimentContext& ctx, const SimulateSettings& s) {
+  const std::vector<LoadedObject> clutter = load_clutter(s.clutter, *ctx.resolver, ctx.out_dir() / "meshes");
+  ctx.run_trials(ctx.all_trials(), [&](const TrialSpec& t) {
+    return s.view == "cut" ? cut_trial(ctx, s, t) : kinect_trial(ctx, s, clutter, t);
+  });
+  using results::summarize;
+  for (const char* column : {"valid_pixels", "object_points", "noise_std_mm", "noise_model_mm", "table_angle_deg", "area_fraction"}) {
+    const auto e = summarize(ctx.records, "all", column, "mean");
+    if (e.count > 0) ctx.summaries.push_back(e);
+  }
+  for (const char* column : {"sim_ms", "perception_ms"}) {
+    ctx.summaries.push_back(summarize(ctx.records, "all", column, "median"));
+    ctx.summaries.push_back(summarize(ctx.records, "all", column, "max"));
+  }
+  for (const auto& r : ctx.records) {
+    if (r.status != "ok") continue;
+    const std::string key = r.text("object") + "@" + r.text("location") + "#" +
+                            std::to_string(int(r.number("trial")));
+    ctx.summaries.push_back({key, "object_points", "value", r.number("object_points"), 1});
+  }
+  if (s.captures) write_capture_truth(ctx, s);
+  ctx.write_output("simulate.csv", results::to_csv(ctx.records, kColumns));
+  ctx.write_output("simulate.md", markdown(ctx, s));
+}
+
+std::function<void(ExperimentContext&)> prepare_simulate(const io::ConfigSection& config) {
+  SimulateSettings s = read_scene_keys(config);
+  s.view = config.string("view", "kinect", "kinect: a simulated frame of the whole scene; cut: the paper's "
+                         "30 % surface patch (§V-A)", {"kinect", "cut"});
   const io::ConfigSection out = config.section("outputs", "which files each trial writes");
   s.figures = out.boolean("figures", true, "depth PNGs (16-bit millimetres and a colour map) per trial");
   s.clouds = out.boolean("clouds", true, "the object's cloud with normals as PLY per trial");
   s.captures = out.boolean("captures", false, "a capture folder like a real sensor's (captures/NAME_K.pcd in the "
                            "camera frame, NAME_K.txt, truth.yaml, meshes/) for the captures experiment; kinect view");
-  const io::ConfigSection cap = config.section("captures", "the capture folder simulate writes (outputs.captures)");
-  s.cut_bottom = cap.number("cut_bottom_mm", 0.0, "remove the object's points this close to the perceived table, mm "
-                            "(real segmented captures: 10)", 0.0, 100.0) * 1e-3;
-  s.capture_voxel = cap.number("voxel", 0.0, "voxel grid of the capture clouds, m (real captures: about 0.0025)", 0.0, 0.05);
+  read_capture_keys(config, s);
   if (s.captures && s.view != "kinect") out.fail("captures", "needs view: kinect");
-  return [s](ExperimentContext& ctx) {
-    const std::vector<LoadedObject> clutter = load_clutter(s.clutter, *ctx.resolver, ctx.out_dir() / "meshes");
-    ctx.run_trials(ctx.all_trials(), [&](const TrialSpec& t) {
-      return s.view == "cut" ? cut_trial(ctx, s, t) : kinect_trial(ctx, s, clutter, t);
-    });
-    using results::summarize;
-    for (const char* column : {"valid_pixels", "object_points", "noise_std_mm", "noise_model_mm", "table_angle_deg", "area_fraction"}) {
-      const auto e = summarize(ctx.records, "all", column, "mean");
-      if (e.count > 0) ctx.summaries.push_back(e);
-    }
-    for (const char* column : {"sim_ms", "perception_ms"}) {
-      ctx.summaries.push_back(summarize(ctx.records, "all", column, "median"));
-      ctx.summaries.push_back(summarize(ctx.records, "all", column, "max"));
-    }
-    for (const auto& r : ctx.records) {
-      if (r.status != "ok") continue;
-      const std::string key = r.text("object") + "@" + r.text("location") + "#" +
-                              std::to_string(int(r.number("trial")));
-      ctx.summaries.push_back({key, "object_points", "value", r.number("object_points"), 1});
-    }
-    if (s.captures) write_capture_truth(ctx, s);
-    ctx.write_output("simulate.csv", results::to_csv(ctx.records, kColumns));
-    ctx.write_output("simulate.md", markdown(ctx, s));
-  };
+  return [s](ExperimentContext& ctx) { run_simulation(ctx, s); };
 }
 
 }  // namespace
+
+std::function<void(ExperimentContext&)> prepare_simulated_captures(const io::ConfigSection& config) {
+  SimulateSettings s = read_scene_keys(config);
+  s.view = "kinect";
+  s.figures = s.clouds = false;
+  s.captures = true;
+  read_capture_keys(config, s);
+  return [s](ExperimentContext& ctx) { run_simulation(ctx, s); };
+}
 
 Experiment simulate_experiment() {
   return {"simulate", "render each object at each location with the simulated Kinect (or cut it, view: cut), "

@@ -173,9 +173,10 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     int threads = options.threads ? *options.threads : int(config_threads);
     if (threads <= 0) threads = tbb::info::default_concurrency();
 
+    const bool scene = experiment.simulates_scene && experiment.simulates_scene(config);
     std::vector<std::string> locations{"-"};
     int trials = 1;
-    if (experiment.uses_locations) {
+    if (experiment.uses_locations || scene) {
       locations = config.strings("locations", {"C3"}, "table locations: grid cells A1..D5 or placements P1..P5");
       if (locations.empty()) config.fail("locations", "is empty: expected at least one table location");
       for (const auto& l : locations) {
@@ -190,7 +191,7 @@ int execute_run(const RunOptions& options, const std::map<std::string, std::vect
     auto work = experiment.prepare(config);
     auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
     std::vector<io::ObjectSpec> specs;
-    if (experiment.uses_objects) specs = resolve_objects(config, *resolver);
+    if (experiment.uses_objects || scene) specs = resolve_objects(config, *resolver);
     const std::string split = config.string("split", "none",
                              "none, or name-halves: the objects sorted by name, the first half (rounded up) the "
                              "tuning half, the rest held aside; rows carry `half` and `category` and the tables "

@@ -498,7 +498,9 @@ TEST(Cli, GraspAMeshFromAFile) {
   for (const Json& e : executions) {
     const std::string judge = e.find("judge")->as_string();
     EXPECT_TRUE(e.find("success")->as_bool()) << judge << ": " << e.find("failure")->as_string();
-    if (judge == "force-closure") EXPECT_LE(e.find("mu_closure")->as_number(), 0.5 + 1e-12);
+    if (judge == "force-closure") {
+      EXPECT_LE(e.find("mu_closure")->as_number(), 0.5 + 1e-12);
+    }
   }
 }
 
@@ -636,8 +638,9 @@ TEST(Cli, ObjectNamesNeverEscapeTheOutputFolder) {
     const fs::path rel = fs::relative(entry.path(), d);
     const std::string first = rel.begin()->string();
     EXPECT_TRUE(first == "cube.obj" || first == "a") << "written outside --out: " << entry.path();
-    if (first == "a" && rel.string().find("out") == std::string::npos)
+    if (first == "a" && rel.string().find("out") == std::string::npos) {
       EXPECT_TRUE(rel == fs::path("a") || rel == fs::path("a/b") || rel == fs::path("a/b/c.yaml")) << entry.path();
+    }
   }
   EXPECT_TRUE(fs::exists(d / "a" / "b" / "out" / "clouds" / "_._.._esc_C3_t0.ply"));
   // Two names that sanitize alike are refused.
@@ -815,4 +818,35 @@ TEST(Cli, CapturesCompletesASimulatedCaptureSetAsBenchCompleteDoes) {
   }
   EXPECT_EQ(compared, 2);
   EXPECT_TRUE(fs::exists(d / "cap" / "captures.md"));
+
+  // captures.simulate: the same folder simulated and completed in one run gives the same completions.
+  const fs::path one = write(d / "one.yaml", "experiment: captures\nobjects: [soda_can, raisins_box]\n"
+                                             "camera: {position: [-0.30, 0, 0.80], look_at: [0.40, 0, 0]}\n"
+                                             "locations: [C3, D2]\ncaptures: {simulate: true, cut_bottom_mm: 10, voxel: 0.0025,\n"
+                                             "  methods: [superquadric+symmetry, extrusion]}\n");
+  const BenchRun both = bench("run --config " + one.string() + " --report on --out " + (d / "one").string());
+  ASSERT_EQ(both.code, 0) << both.output;
+  EXPECT_TRUE(fs::exists(d / "one" / "captures" / "soda_can_0.pcd"));
+  EXPECT_TRUE(fs::exists(d / "one" / "simulate.csv"));
+  EXPECT_TRUE(fs::exists(d / "one" / "figures" / "captures_soda_can_0_extrusion.png"));
+  std::map<std::string, std::string> digests;
+  for (const Json& rec : records)
+    if (const Json* digest = rec.find("digest"))
+      digests[rec.find("object")->as_string() + "_" + std::to_string(int(rec.find("view")->as_number())) + "_" +
+              rec.find("method")->as_string()] = digest->as_string();
+  const Json one_doc = Json::parse_file(d / "one" / "results.json");
+  const auto& rows = one_doc.find("records")->as_array();
+  EXPECT_EQ(rows.size(), 4u * 2u);  // the views' rows only: the frames' rows are simulate.csv's
+  for (const Json& rec : rows) {
+    const std::string key = rec.find("object")->as_string() + "_" + std::to_string(int(rec.find("view")->as_number())) +
+                            "_" + rec.find("method")->as_string();
+    ASSERT_TRUE(digests.count(key)) << key;
+    EXPECT_EQ(rec.find("digest")->as_string(), digests[key]) << key;
+  }
+  // Both a folder and simulate, or a sharded simulating run, is bad input naming the key.
+  const fs::path bad = write(d / "bad.yaml", "experiment: captures\nobjects: [soda_can]\ncaptures: {simulate: true, folder: " +
+                                                 folder.string() + "}\n");
+  const BenchRun refused = bench("run --config " + bad.string() + " --out " + (d / "bad").string());
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("'captures.folder'"), std::string::npos) << refused.output;
 }
