@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every module is linked into shared objects too (the bench verbs library, the Python module).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SYMGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SYMGRASP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)

@@ -256,4 +256,25 @@ int list_command(const std::string& what, const std::optional<fs::path>& meshes)
 /// baseline from the results instead (keeping the tolerances of an existing baseline).
 int check_command(const fs::path& baseline, const fs::path& results, bool update, const std::string& reason);
 
+/// \brief One `bench` invocation as its command line gives it: the verb and that verb's options.
+/// The `bench` executable parses it without loading the pipeline's libraries (so that --version
+/// and --help take milliseconds) and hands it to run_bench_command through the verbs library
+/// (bench_verbs.cpp: libsymgrasp_bench_verbs.so beside the executable).
+struct BenchCommand {
+  enum class Verb { kRun, kComplete, kGrasp, kMerge, kList, kCheck };
+  Verb verb = Verb::kRun;
+  RunOptions run;
+  CompleteOptions complete;
+  GraspOptions grasp;
+  MergeOptions merge;
+  std::string list_what = "all";            ///< bench list WHAT
+  std::optional<fs::path> list_meshes;      ///< bench list --meshes
+  fs::path check_baseline, check_results;   ///< bench check -b, -r
+  bool check_update = false;                ///< bench check --update
+  std::string check_reason;                 ///< bench check --reason
+};
+
+/// Runs the command's verb: the verb's exit code.
+int run_bench_command(const BenchCommand& command);
+
 }  // namespace symgrasp::app

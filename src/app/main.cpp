@@ -1,5 +1,9 @@
-// bench: the symgrasp command line. It parses options and hands them to the app module.
+// bench: the symgrasp command line. It parses options into an app::BenchCommand and hands it to
+// the verbs library, loaded only then (bench_verbs.cpp): the pipeline's ~180 shared libraries cost
+// the dynamic loader 0.2-0.3 s that --version and --help do not need.
 #include <CLI/CLI.hpp>
+#include <dlfcn.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <csignal>
@@ -12,6 +16,31 @@
 #include <cstdio>
 
 #include "app/app.hpp"
+
+namespace {
+
+/// Runs `command` in libsymgrasp_bench_verbs.so beside this executable.
+int run_in_verbs_library(const symgrasp::app::BenchCommand& command) {
+  using symgrasp::ExitCode;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path library = (ec ? std::filesystem::path(".") : exe.parent_path()) / "libsymgrasp_bench_verbs.so";
+  void* handle = ::dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    spdlog::error("cannot load the verbs library {}: {} (rebuild: scripts/build)", library.string(), ::dlerror());
+    return int(ExitCode::kInternal);
+  }
+  using Entry = int (*)(const void*, std::size_t, const char*);
+  const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "symgrasp_bench_verb"));
+  if (!entry) {
+    spdlog::error("{} has no symgrasp_bench_verb: rebuild (scripts/build)", library.string());
+    return int(ExitCode::kInternal);
+  }
+  // The library stays loaded until exit: its static objects (TBB, OSMesa, spdlog sinks) outlive main.
+  return entry(&command, sizeof(command), symgrasp::build_info().revision.c_str());
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) makes writes fail with EFBIG, reported with the file's name,
@@ -156,6 +185,7 @@ int main(int argc, char** argv) {
         return int(ExitCode::kBadInput);
       }
 
+  app::BenchCommand command;
   if (*run_cmd) {
     if (!out.empty()) run.out = out;
     if (threads >= 0) run.threads = threads;
@@ -178,23 +208,31 @@ int main(int argc, char** argv) {
       }
       run.shard = std::make_pair(k, n);
     }
-    return app::run_command(run);
-  }
-  if (*list_cmd) return app::list_command(what, list_meshes.empty() ? std::nullopt : std::optional<std::filesystem::path>(list_meshes));
-  if (*check_cmd) return app::check_command(baseline, results_file, update, reason);
-  if (*merge_cmd) {
+    command.verb = app::BenchCommand::Verb::kRun;
+    command.run = run;
+  } else if (*list_cmd) {
+    command.verb = app::BenchCommand::Verb::kList;
+    command.list_what = what;
+    if (!list_meshes.empty()) command.list_meshes = list_meshes;
+  } else if (*check_cmd) {
+    command.verb = app::BenchCommand::Verb::kCheck;
+    command.check_baseline = baseline;
+    command.check_results = results_file;
+    command.check_update = update;
+    command.check_reason = reason;
+  } else if (*merge_cmd) {
     merge.report = merge_report == "on";
     if (!merge_meshes.empty()) merge.meshes = merge_meshes;
-    return app::merge_command(merge);
-  }
-  if (*grasp_cmd) {
+    command.verb = app::BenchCommand::Verb::kMerge;
+    command.merge = merge;
+  } else if (*grasp_cmd) {
     if (axis_point.size() == 3) grasp.axis_point = Vec3(axis_point[0], axis_point[1], axis_point[2]);
     if (axis_direction.size() == 3) grasp.axis_direction = Vec3(axis_direction[0], axis_direction[1], axis_direction[2]);
     grasp.arm = arm == "on";
     grasp.seed = std::uint64_t(grasp_seed);
-    return app::grasp_command(grasp);
-  }
-  if (*complete_cmd) {
+    command.verb = app::BenchCommand::Verb::kGrasp;
+    command.grasp = grasp;
+  } else if (*complete_cmd) {
     if (!symmetry.empty()) complete.symmetry = symmetry == "on";
     if (!cloud_path.empty()) complete.cloud = cloud_path;
     if (!scene_path.empty()) complete.scene = scene_path;
@@ -205,7 +243,10 @@ int main(int argc, char** argv) {
     if (up.size() == 3) complete.up = Vec3(up[0], up[1], up[2]);
     if (table.size() == 4) complete.table = Eigen::Vector4d(table[0], table[1], table[2], table[3]);
     complete.seed = std::uint64_t(complete_seed);
-    return app::complete_command(complete);
+    command.verb = app::BenchCommand::Verb::kComplete;
+    command.complete = complete;
+  } else {
+    return int(ExitCode::kInternal);
   }
-  return int(ExitCode::kInternal);
+  return run_in_verbs_library(command);
 }

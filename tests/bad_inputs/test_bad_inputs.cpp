@@ -470,9 +470,11 @@ TEST(Manifest, CoversTheIssueAndEveryCommittedFile) {
   EXPECT_TRUE(outcomes["config"].count("exit2") && outcomes["config"].count("failed_row"));
   // No committed input is left out of the manifest.
   for (const char* folder : {"meshes", "configs", "clouds"})
-    for (const auto& e : fs::recursive_directory_iterator(kCorpus / folder))
-      if (e.is_regular_file())
+    for (const auto& e : fs::recursive_directory_iterator(kCorpus / folder)) {
+      if (e.is_regular_file()) {
         EXPECT_EQ(files.count(fs::relative(e.path(), kCorpus).string()), 1u) << e.path();
+      }
+    }
 }
 
 // What raw assimp does with `path` in a child process: crash, hang, accepts or error.
