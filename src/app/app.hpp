@@ -207,7 +207,10 @@ std::vector<std::string> object_halves(const std::vector<io::ObjectSpec>& specs,
 
 /// Options of `bench complete` (the pipeline's `complete` on a cloud or a depth frame).
 struct CompleteOptions {
-  std::optional<fs::path> cloud;         ///< --cloud: the object's cloud (PLY, PCD or text)
+  /// --cloud (repeatable): the objects' clouds (PLY, PCD or text), or folders of them (their .ply,
+  /// .pcd and .xyz files, sorted). One file: its outputs in `out`; more: in out/STEM/ each, with
+  /// out/clouds.json listing every cloud's status, all completed in this one process.
+  std::vector<fs::path> clouds;
   std::optional<fs::path> scene;         ///< --scene: a depth image (16-bit PNG mm, float TIFF m)
   std::string method = "superquadric+symmetry";  ///< a name of pipeline::methods()
   std::optional<bool> symmetry;          ///< --symmetry on|off: switches superquadric <-> superquadric+symmetry
@@ -223,8 +226,9 @@ struct CompleteOptions {
   fs::path out;                          ///< folder for parameters.json, completed.ply, mesh.ply
 };
 
-/// `bench complete`: 0 a completion (ok or suspect), 4 the method could not complete the cloud
-/// (reason on stderr and in parameters.json), 2 bad input, 1 internal error.
+/// `bench complete`: 0 a completion (ok or suspect) of every cloud, 4 the method could not complete
+/// a cloud (reason on stderr and in parameters.json), 2 bad input (with several clouds: after the
+/// others were completed), 1 internal error.
 int complete_command(const CompleteOptions& options);
 
 /// Options of `bench grasp`.

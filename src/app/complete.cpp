@@ -4,8 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "app/app.hpp"
@@ -90,17 +92,16 @@ void log_outcome(const pipeline::Completion& c, const std::string& what) {
   if (!c.table_known) spdlog::info("{}: no table given: no table constraint was applied", what);
 }
 
-int complete_cloud(const CompleteOptions& options, const pipeline::CompletionSpec& spec,
-                   const perception::PerceptionOptions& perception) {
-  if (options.up && !(options.up->allFinite() && options.up->norm() > 1e-12))
-    throw InputError("--up must be a non-zero finite vector");
+/// One cloud completed into `dir`: its completion's outcome (InputError for a bad file or option).
+pipeline::Completion complete_one_cloud(const CompleteOptions& options, const fs::path& file, const fs::path& dir,
+                                        const pipeline::CompletionSpec& spec, const perception::PerceptionOptions& perception) {
   // The viewpoint and the table are in the cloud's frame and units: converted with the points.
   io::CloudUnits units;
   units.automatic = options.units == "auto";
   units.viewpoint = options.viewpoint;
   if (!units.automatic) units.metres_per_unit = io::metres_per_unit(io::parse_length_unit(options.units));
   double scale = 1.0;
-  const Cloud cloud = io::read_cloud(*options.cloud, nullptr, units, &scale);
+  const Cloud cloud = io::read_cloud(file, nullptr, units, &scale);
   const Vec3 viewpoint = options.viewpoint * scale;
   std::optional<Plane> table = given_table(options);
   if (table) table->offset *= scale;
@@ -111,22 +112,91 @@ int complete_cloud(const CompleteOptions& options, const pipeline::CompletionSpe
     const double d = (centroid - viewpoint).norm();
     if (d < 0.3 || d > 6.0)
       spdlog::warn("{}: the cloud's centre is {:.3g} m from the viewpoint, outside a depth sensor's range: check "
-                   "--viewpoint and --units", options.cloud->string(), d);
+                   "--viewpoint and --units", file.string(), d);
   }
   const View view = pipeline::observe_cloud(cloud, viewpoint, table, options.up.value_or(Vec3::UnitZ()),
                                             perception.normal_neighbours);
-  const pipeline::Completion c = pipeline::complete(view, table, spec);
+  pipeline::Completion c = pipeline::complete(view, table, spec);
   Json params = Json::object();
-  params["cloud"] = options.cloud->string();
+  params["cloud"] = file.string();
   params["viewpoint"] = Json(Json::Array{viewpoint.x(), viewpoint.y(), viewpoint.z()});
   params["metres_per_unit"] = scale;
   const Vec3 up = view.up();
   params["up"] = Json(Json::Array{up.x(), up.y(), up.z()});
-  write_completion(c, params, options.out);
-  log_outcome(c, options.cloud->string());
-  spdlog::info("wrote {}/parameters.json{}", options.out.string(),
+  write_completion(c, params, dir);
+  log_outcome(c, file.string());
+  spdlog::info("wrote {}/parameters.json{}", dir.string(),
                c.completed_shape() ? (c.mesh.empty() ? ", completed.ply" : ", completed.ply, mesh.ply") : "");
-  return c.completed_shape() ? int(ExitCode::kOk) : int(ExitCode::kNoCompletion);
+  return c;
+}
+
+/// The cloud files --cloud names: files as given, folders as their .ply, .pcd and .xyz files
+/// (sorted; not their .txt, which a capture folder uses for table planes).
+std::vector<fs::path> cloud_files(const std::vector<fs::path>& given) {
+  std::vector<fs::path> files;
+  for (const fs::path& g : given) {
+    std::error_code ec;
+    if (!fs::is_directory(g, ec)) {
+      files.push_back(g);
+      continue;
+    }
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(g, ec)) {
+      const std::string ext = e.path().extension().string();
+      if (e.is_regular_file(ec) && (ext == ".ply" || ext == ".pcd" || ext == ".xyz")) found.push_back(e.path());
+    }
+    if (found.empty()) throw InputError("--cloud " + g.string() + ": the folder holds no .ply, .pcd or .xyz cloud");
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+int complete_clouds(const CompleteOptions& options, const pipeline::CompletionSpec& spec,
+                    const perception::PerceptionOptions& perception) {
+  if (options.up && !(options.up->allFinite() && options.up->norm() > 1e-12))
+    throw InputError("--up must be a non-zero finite vector");
+  (void)given_table(options);  // a bad --table is bad input before any cloud is read
+  const std::vector<fs::path> files = cloud_files(options.clouds);
+  const bool single = files.size() == 1 && !fs::is_directory(options.clouds.front());
+  if (single) {
+    const pipeline::Completion c = complete_one_cloud(options, files.front(), options.out, spec, perception);
+    return c.completed_shape() ? int(ExitCode::kOk) : int(ExitCode::kNoCompletion);
+  }
+  // Several: out/STEM/ each; two files must not share a folder.
+  std::map<std::string, fs::path> folders;
+  for (const fs::path& f : files) {
+    const auto [it, fresh] = folders.emplace(io::safe_file_stem(f.stem().string()), f);
+    if (!fresh)
+      throw InputError(fmt::format("--cloud: '{}' and '{}' would write the same folder '{}': rename one",
+                                   it->second.string(), f.string(), it->first));
+  }
+  Json listing = Json::array();
+  bool bad_input = false, all_completed = true;
+  for (const fs::path& f : files) {
+    const std::string folder = io::safe_file_stem(f.stem().string());
+    Json entry = Json::object();
+    entry["cloud"] = f.string();
+    entry["folder"] = folder;
+    try {
+      const pipeline::Completion c = complete_one_cloud(options, f, options.out / folder, spec, perception);
+      entry["status"] = pipeline::StatusToString(c.status);
+      entry["reason"] = c.reason;
+      entry["total_ms"] = c.times.total_ms;
+      all_completed = all_completed && c.completed_shape();
+    } catch (const InputError& e) {
+      spdlog::error("{}", e.what());
+      entry["status"] = "failed";
+      entry["reason"] = e.what();
+      bad_input = true;
+    }
+    listing.push_back(entry);
+  }
+  fs::create_directories(options.out);
+  write_file_atomic((options.out / "clouds.json").string(), listing.dump() + "\n");
+  spdlog::info("{} clouds; wrote {}/clouds.json and a folder per cloud", files.size(), options.out.string());
+  if (bad_input) return int(ExitCode::kBadInput);
+  return all_completed ? int(ExitCode::kOk) : int(ExitCode::kNoCompletion);
 }
 
 Intrinsics scene_intrinsics(const CompleteOptions& options, const Image<float>& depth) {
@@ -200,14 +270,14 @@ int complete_scene(const CompleteOptions& options, const pipeline::CompletionSpe
 
 int complete_command(const CompleteOptions& options) {
   return run_verb([&] {
-    if (bool(options.cloud) == bool(options.scene)) throw InputError("give one of --cloud FILE or --scene FILE");
+    if (options.clouds.empty() == !options.scene) throw InputError("give --cloud FILE (or several, or a folder) or --scene FILE");
     if (!options.viewpoint.allFinite()) throw InputError("--viewpoint must be finite");
     pipeline::CompletionSpec spec;
     perception::PerceptionOptions perception;
     read_settings(options, spec, perception);
     spec.method = chosen_method(options);
     spec.seed = options.seed;
-    return options.cloud ? complete_cloud(options, spec, perception) : complete_scene(options, spec, perception);
+    return options.scene ? complete_scene(options, spec, perception) : complete_clouds(options, spec, perception);
   });
 }
 

@@ -86,12 +86,15 @@ int main(int argc, char** argv) {
 
   app::CompleteOptions complete;
   std::vector<double> viewpoint, up, table;
-  std::string symmetry, cloud_path, scene_path, table_file, complete_config, camera_pose;
+  std::string symmetry, scene_path, table_file, complete_config, camera_pose;
+  std::vector<std::string> cloud_paths;
   long long complete_seed = 1;
   auto* complete_cmd = cli.add_subcommand(
       "complete", "complete a cloud from a file (PLY, PCD or text x y z [nx ny nz]) or every object of a depth frame; "
                   "exit 0 with a completion, 4 when the method could not complete the cloud, 2 for bad input");
-  complete_cmd->add_option("--cloud", cloud_path, "the object's partial cloud")->check(CLI::ExistingFile);
+  complete_cmd->add_option("--cloud", cloud_paths, "the object's partial cloud, or a folder of clouds (.ply, .pcd, .xyz); "
+                           "repeatable: several are completed in one process into --out/STEM/ with --out/clouds.json")
+      ->check(CLI::ExistingPath)->take_all();
   complete_cmd->add_option("--scene", scene_path, "a depth frame (16-bit PNG in mm or 32-bit float TIFF in m): the "
                            "table and the objects are found by the perception stage, each object completed")
       ->check(CLI::ExistingFile);
@@ -234,7 +237,7 @@ int main(int argc, char** argv) {
     command.grasp = grasp;
   } else if (*complete_cmd) {
     if (!symmetry.empty()) complete.symmetry = symmetry == "on";
-    if (!cloud_path.empty()) complete.cloud = cloud_path;
+    for (const std::string& c : cloud_paths) complete.clouds.emplace_back(c);
     if (!scene_path.empty()) complete.scene = scene_path;
     if (!table_file.empty()) complete.table_file = table_file;
     if (!complete_config.empty()) complete.config = complete_config;

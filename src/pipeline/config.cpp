@@ -35,6 +35,10 @@ void read_superquadric(const io::ConfigSection& config, CompletionSpec& spec) {
   for (double v : o.voxel_scales)
     if (!(v >= 0.0 && v <= 1.0)) s.fail("voxel_scales", fmt::format("holds {}: expected voxel sizes in [0, 1] m", v));
   o.max_iterations = int(s.integer("max_iterations", o.max_iterations, "Levenberg-Marquardt iterations per scale", 1, 100000));
+  o.selection_points = std::size_t(s.integer("selection_points", long(o.selection_points), "the initial frames "
+                                            "compete on scales of at most this many points (0: on every scale)", 0, 100000000));
+  o.max_points = std::size_t(s.integer("max_points", long(o.max_points), "point budget of every scale: more points are "
+                                      "thinned evenly to this many (0: no budget)", 0, 100000000));
   o.try_permutations = s.boolean("try_permutations", o.try_permutations, "try the principal-axis assignments a partial view leaves open");
   o.rest_on_table = s.boolean("rest_on_table", o.rest_on_table, "with a known table: the superquadric does not reach below it");
   o.table_contact = s.boolean("table_contact", o.table_contact, "with rest_on_table: the superquadric also "

@@ -268,6 +268,36 @@ TEST(Cli, CompleteACloudFromAFileWithAndWithoutSymmetry) {
   EXPECT_EQ(Json::parse_file(d / "y" / "parameters.json").find("status")->as_string(), "failed");
 }
 
+// Several clouds in one process: each into --out/STEM/ exactly as alone, a listing of all, a bad
+// file a failed entry (exit 2 after the others), and a folder read as its clouds.
+TEST(Cli, CompleteTakesManyCloudsInOneProcess) {
+  const fs::path d = scratch("complete_many");
+  const fs::path c = write(d / "c.yaml", "experiment: simulate\nobjects: [raisins_box, soda_can]\nlocations: [C3]\n"
+                                         "outputs: {figures: false}\n");
+  ASSERT_EQ(bench("run --config " + c.string() + " --report off --out " + (d / "sim").string()).code, 0);
+  const fs::path box = d / "sim" / "clouds" / "raisins_box_C3_t0.ply", can = d / "sim" / "clouds" / "soda_can_C3_t0.ply";
+  const std::string common = " --viewpoint=-0.15,0,0.75 --table 0,0,1,0 --method extrusion";
+  ASSERT_EQ(bench("complete --cloud " + box.string() + common + " --out " + (d / "alone").string()).code, 0);
+  const BenchRun both = bench("complete --cloud " + box.string() + " --cloud " + can.string() + common + " --out " +
+                              (d / "both").string());
+  ASSERT_EQ(both.code, 0) << both.output;
+  EXPECT_EQ(Json::parse_file(d / "both" / "raisins_box_C3_t0" / "parameters.json").find("digest")->as_string(),
+            Json::parse_file(d / "alone" / "parameters.json").find("digest")->as_string());
+  const Json listing = Json::parse_file(d / "both" / "clouds.json");
+  ASSERT_EQ(listing.as_array().size(), 2u);
+  EXPECT_EQ(listing.as_array()[1].find("folder")->as_string(), "soda_can_C3_t0");
+  // A folder (its .ply, .pcd and .xyz files) with a broken cloud among them.
+  write(d / "sim" / "clouds" / "broken.ply", "ply\nformat ascii 1.0\nelement vertex 9\n");
+  const BenchRun folder = bench("complete --cloud " + (d / "sim" / "clouds").string() + common + " --out " +
+                                (d / "folder").string());
+  EXPECT_EQ(folder.code, 2) << folder.output;
+  const Json entries = Json::parse_file(d / "folder" / "clouds.json");
+  ASSERT_EQ(entries.as_array().size(), 3u);
+  EXPECT_EQ(entries.as_array()[0].find("status")->as_string(), "failed");  // broken.ply sorts first
+  EXPECT_NE(entries.as_array()[0].find("reason")->as_string().find("broken.ply"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d / "folder" / "soda_can_C3_t0" / "mesh.ply"));
+}
+
 TEST(Cli, CompleteTakesTheTableAndRefusesOneFacingAway) {
   const fs::path d = scratch("complete_table");
   const fs::path c = write(d / "c.yaml", "experiment: simulate\nobjects: [soup_can]\nlocations: [C3]\n"

@@ -1,4 +1,4 @@
-// fit_superquadric: bounded Levenberg–Marquardt (Ceres 2.1, autodiff, one thread) of the
+// fit_superquadric: bounded Levenberg–Marquardt (Ceres 2.1, analytic Jacobian, one thread) of the
 // Solina–Bajcsy residual √(abc)·(F^ε1 − 1), coarse-to-fine over voxel scales (Duncan et al. 2013),
 // from several PCA-based initial frames. The module's only Ceres translation unit.
 #include "completion/superquadric/superquadric.hpp"
@@ -55,41 +55,160 @@ void rotation_of(const T* q, T R[9]) {
   ceres::QuaternionToRotation(q, R);  // row-major
 }
 
-/// All points of one scale in one residual block: residual i = √(abc)·(F^ε1(x_i) − 1).
-struct PointsResidual {
-  explicit PointsResidual(const std::vector<Vec3>* points) : points_(points) {}
+constexpr double kSmooth = 1e-24;  // |t| ≈ √(t² + kSmooth): finite at t = 0
 
-  template <typename T>
-  bool operator()(const T* size, const T* eps, const T* centre, const T* quat, T* residual) const {
-    using std::exp;
-    using std::log;
-    using std::sqrt;
-    T R[9];
-    rotation_of(quat, R);
-    const T scale = sqrt(size[0] * size[1] * size[2]);
-    const T log_a = log(size[0]), log_b = log(size[1]), log_c = log(size[2]);
-    const T two_over_e2 = T(2.0) / eps[1];
-    const T two_over_e1 = T(2.0) / eps[0];
-    const T e2_over_e1 = eps[1] / eps[0];
+}  // namespace
+
+namespace detail {
+
+/// One superquadric's parameters as every point's residual uses them: computed once per evaluation.
+struct ResidualFrame {
+  double R[9];           // row-major, SQ -> world, from the normalised quaternion
+  double q[4];           // the normalised quaternion q̂
+  double inv_norm;       // 1 / |q|
+  double log_size2[3];   // 2·log a, 2·log b, 2·log c
+  double size[3], e1, e2, S;  // S = √(abc)
+  double centre[3];
+};
+
+ResidualFrame residual_frame(const double* size, const double* eps, const double* centre, const double* quat) {
+  ResidualFrame f;
+  f.inv_norm = 1.0 / std::sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
+  const double w = quat[0] * f.inv_norm, x = quat[1] * f.inv_norm, y = quat[2] * f.inv_norm, z = quat[3] * f.inv_norm;
+  const double R[9] = {w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),
+                       2 * (w * z + x * y), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),
+                       2 * (x * z - w * y), 2 * (w * x + y * z), w * w - x * x - y * y + z * z};
+  std::copy(R, R + 9, f.R);
+  f.q[0] = w, f.q[1] = x, f.q[2] = y, f.q[3] = z;
+  for (int i = 0; i < 3; ++i) {
+    f.size[i] = size[i];
+    f.log_size2[i] = 2.0 * std::log(size[i]);
+    f.centre[i] = centre[i];
+  }
+  f.e1 = eps[0];
+  f.e2 = eps[1];
+  f.S = std::sqrt(size[0] * size[1] * size[2]);
+  return f;
+}
+
+/// Eq. 2's residuals of `n` points and their gradients (analytic; paper eq. 2, Solina & Bajcsy
+/// 1990): r = √(abc)·(F^ε1(x) − 1), x = Rᵀ(p − centre), F^ε1 = exp(ε1·L) with
+/// L = LSE((ε2/ε1)·LSE(lx, ly), lz), lx = (2/ε2)(log|x| − log a), ly likewise,
+/// lz = (2/ε1)(log|z| − log c), |t| smoothed as √(t² + 10⁻²⁴). The softmax weights of the two
+/// log-sum-exps carry every derivative. The eight transcendental functions a point needs run on
+/// whole arrays (Eigen's vectorised log and exp: they were 60 % of the fit's time one at a time).
+/// The quaternion derivative is that of the scaled rotation at q̂ = q/|q|, taken through the
+/// normalisation. `gradients` (n × 12, row by row: size 3, eps 2, centre 3, quat 4) may be null.
+void residuals_of(const ResidualFrame& f, const Vec3* points, std::size_t n, double* residuals, double* gradients) {
+  using Eigen::ArrayXd;
+  const double* R = f.R;
+  const double e1 = f.e1, e2 = f.e2;
+  ArrayXd x(n), y(n), z(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d0 = points[i].x() - f.centre[0], d1 = points[i].y() - f.centre[1], d2 = points[i].z() - f.centre[2];
+    x[i] = R[0] * d0 + R[3] * d1 + R[6] * d2;
+    y[i] = R[1] * d0 + R[4] * d1 + R[7] * d2;
+    z[i] = R[2] * d0 + R[5] * d1 + R[8] * d2;
+  }
+  const ArrayXd x2 = x.square() + kSmooth, y2 = y.square() + kSmooth, z2 = z.square() + kSmooth;
+  const ArrayXd lx = (x2.log() - f.log_size2[0]) / e2;
+  const ArrayXd ly = (y2.log() - f.log_size2[1]) / e2;
+  const ArrayXd lz = (z2.log() - f.log_size2[2]) / e1;
+  // A = LSE(lx, ly) with weights vx, 1 − vx; L = LSE(u, lz), u = (ε2/ε1)·A, with weights wu, 1 − wu:
+  // one exp and one log each, the larger term factored out.
+  const ArrayXd dA = lx - ly;
+  const ArrayXd t1 = (-dA.abs()).exp();
+  const ArrayXd A = lx.max(ly) + (1.0 + t1).log();
+  const ArrayXd vx = (dA >= 0.0).select(1.0 / (1.0 + t1), t1 / (1.0 + t1));
+  const ArrayXd u = (e2 / e1) * A;
+  const ArrayXd dL = u - lz;
+  const ArrayXd t2 = (-dL.abs()).exp();
+  const ArrayXd L = u.max(lz) + (1.0 + t2).log();
+  const ArrayXd wu = (dL >= 0.0).select(1.0 / (1.0 + t2), t2 / (1.0 + t2));
+  const ArrayXd G = (e1 * L).exp();
+  const double S = f.S;
+  for (std::size_t i = 0; i < n; ++i) residuals[i] = S * (G[i] - 1.0);
+  if (!gradients) return;
+  const double w = f.q[0], qx = f.q[1], qy = f.q[2], qz = f.q[3];
+  // ∂R/∂q̂_k of the scaled rotation (row-major, ÷ 2).
+  const double dR[4][9] = {{w, -qz, qy, qz, w, -qx, -qy, qx, w},
+                           {qx, qy, qz, qy, -qx, -w, qz, w, -qx},
+                           {-qy, qx, w, qx, qy, qz, -w, qz, -qy},
+                           {-qz, -w, qx, w, -qz, qy, qx, qy, qz}};
+  for (std::size_t i = 0; i < n; ++i) {
+    double* gradient = gradients + 12 * i;
+    const double r = residuals[i], SG = S * G[i];
+    const double wv = wu[i] * vx[i], wuy = wu[i] * (1.0 - vx[i]), wz = 1.0 - wu[i];
+    // Size: √(abc) and L both depend on it.
+    gradient[0] = (0.5 * r - 2.0 * SG * wv) / f.size[0];
+    gradient[1] = (0.5 * r - 2.0 * SG * wuy) / f.size[1];
+    gradient[2] = (0.5 * r - 2.0 * SG * wz) / f.size[2];
+    // ε1: the exponent and L (through u and lz); ε2: L through u (its factor and lx, ly).
+    const double dL_de1 = -(wu[i] * u[i] + wz * lz[i]) / e1;
+    const double dL_de2 = wu[i] * (A[i] - (vx[i] * lx[i] + (1.0 - vx[i]) * ly[i])) / e1;
+    gradient[3] = SG * (L[i] + e1 * dL_de1);
+    gradient[4] = SG * e1 * dL_de2;
+    // ∂r/∂x_local; the centre: x_local = Rᵀ(p − c), so ∂r/∂c = −R g.
+    const double g[3] = {2.0 * SG * wv * x[i] / x2[i], 2.0 * SG * wuy * y[i] / y2[i], 2.0 * SG * wz * z[i] / z2[i]};
+    double Rg[3];
+    for (int k = 0; k < 3; ++k) {
+      Rg[k] = R[3 * k] * g[0] + R[3 * k + 1] * g[1] + R[3 * k + 2] * g[2];
+      gradient[5 + k] = -Rg[k];
+    }
+    // Quaternion: ∂r/∂q̂_k = 2 dᵀ (∂R/∂q̂_k ÷ 2) g, then (I − q̂q̂ᵀ)/|q| for the normalisation.
+    const double d[3] = {points[i].x() - f.centre[0], points[i].y() - f.centre[1], points[i].z() - f.centre[2]};
+    double ds[4], radial = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      double sum = 0.0;
+      for (int j = 0; j < 3; ++j) sum += d[j] * (dR[k][3 * j] * g[0] + dR[k][3 * j + 1] * g[1] + dR[k][3 * j + 2] * g[2]);
+      ds[k] = 2.0 * sum;
+      radial += f.q[k] * ds[k];
+    }
+    for (int k = 0; k < 4; ++k) gradient[8 + k] = (ds[k] - f.q[k] * radial) * f.inv_norm;
+  }
+}
+
+double superquadric_residual(const double* size, const double* eps, const double* centre, const double* quat,
+                             const Vec3& p, double* gradient) {
+  double r = 0.0;
+  residuals_of(residual_frame(size, eps, centre, quat), &p, 1, &r, gradient);
+  return r;
+}
+
+}  // namespace detail
+
+namespace {
+
+/// All points of one scale in one residual block: residual i = √(abc)·(F^ε1(x_i) − 1) (eq. 2),
+/// with the analytic Jacobian of detail::superquadric_residual (autodiff's Jets cost 5x as much).
+class PointsResidual final : public ceres::CostFunction {
+ public:
+  explicit PointsResidual(const std::vector<Vec3>* points) : points_(points) {
+    set_num_residuals(static_cast<int>(points->size()));
+    *mutable_parameter_block_sizes() = {3, 2, 3, 4};
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const std::vector<Vec3>& pts = *points_;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const T d[3] = {T(pts[i].x()) - centre[0], T(pts[i].y()) - centre[1],
-                      T(pts[i].z()) - centre[2]};
-      // x = Rᵀ·d (row-major R: column j of R is the SQ's axis j in the world).
-      const T x = R[0] * d[0] + R[3] * d[1] + R[6] * d[2];
-      const T y = R[1] * d[0] + R[4] * d[1] + R[7] * d[2];
-      const T z = R[2] * d[0] + R[5] * d[1] + R[8] * d[2];
-      const T lx = two_over_e2 * (log_abs_smooth(x) - log_a);
-      const T ly = two_over_e2 * (log_abs_smooth(y) - log_b);
-      const T lz = two_over_e1 * (log_abs_smooth(z) - log_c);
-      const T log_f = log_sum_exp(e2_over_e1 * log_sum_exp(lx, ly), lz);
-      residual[i] = scale * (exp(eps[0] * log_f) - T(1.0));
+    const bool want = jacobians && (jacobians[0] || jacobians[1] || jacobians[2] || jacobians[3]);
+    const detail::ResidualFrame frame = detail::residual_frame(parameters[0], parameters[1], parameters[2], parameters[3]);
+    if (want) gradients_.resize(12 * pts.size());
+    detail::residuals_of(frame, pts.data(), pts.size(), residuals, want ? gradients_.data() : nullptr);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (!std::isfinite(residuals[i])) return false;
+    if (!want) return true;
+    static constexpr int kOffset[4] = {0, 3, 5, 8}, kSize[4] = {3, 2, 3, 4};
+    for (int block = 0; block < 4; ++block) {
+      if (!jacobians[block]) continue;
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int k = 0; k < kSize[block]; ++k) jacobians[block][i * kSize[block] + k] = gradients_[12 * i + kOffset[block] + k];
     }
     return true;
   }
 
  private:
   const std::vector<Vec3>* points_;
+  mutable std::vector<double> gradients_;  // scratch: one solve evaluates on one thread
 };
 
 /// "Rests on the table" prior: one-sided, 0 when the SQ's lowest point along the table normal n is
@@ -157,9 +276,7 @@ void solve(const std::vector<Vec3>& pts, const SuperquadricOptions& o, bool fina
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  auto* cost = new ceres::AutoDiffCostFunction<PointsResidual, ceres::DYNAMIC, 3, 2, 3, 4>(
-      new PointsResidual(&pts), static_cast<int>(pts.size()));
-  problem.AddResidualBlock(cost, nullptr, p.size, p.eps, p.centre, p.quat);
+  problem.AddResidualBlock(new PointsResidual(&pts), nullptr, p.size, p.eps, p.centre, p.quat);
   if (o.rest_on_table) {
     const double w = o.table_weight * std::sqrt(static_cast<double>(pts.size()));
     auto* table = new ceres::AutoDiffCostFunction<TableResidual, 1, 3, 2, 3, 4>(
@@ -186,9 +303,10 @@ void solve(const std::vector<Vec3>& pts, const SuperquadricOptions& o, bool fina
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  // Coarse scales only need to bring the next one into its basin; the last one converges tightly.
-  so.function_tolerance = final_scale ? 1e-10 : 1e-6;
-  so.parameter_tolerance = final_scale ? 1e-10 : 1e-6;
+  // Coarse scales only need to bring the next one into its basin; the last one converges tightly
+  // (superquadric.hpp says what was measured).
+  so.function_tolerance = final_scale ? 1e-10 : 1e-4;
+  so.parameter_tolerance = final_scale ? 1e-10 : 1e-4;
   so.gradient_tolerance = 1e-14;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
@@ -249,6 +367,16 @@ bool same_frame(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   const double c = std::cos(5.0 * kPi / 180.0);
   if (std::abs(A.col(2).dot(B.col(2))) < c) return false;
   return std::max(std::abs(A.col(0).dot(B.col(0))), std::abs(A.col(0).dot(B.col(1)))) >= c;
+}
+
+/// Keeps only the start with the lowest cost so far.
+void keep_best(std::vector<Params>& alive, std::ostringstream& log) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < alive.size(); ++i) {
+    if (alive[i].cost < alive[best].cost) best = i;
+  }
+  log << " initialisation " << best << " of " << alive.size() << " kept;";
+  alive = {alive[best]};
 }
 
 void validate(const std::vector<Vec3>& points, const SuperquadricOptions& o) {
@@ -340,7 +468,7 @@ SuperquadricFit fit_superquadric(const std::vector<Vec3>& points, const Superqua
   std::ostringstream log;
   log << frames.size() << " initialisation(s);";
   int iterations = 0;
-  bool selected = false;
+  bool solved_any = false;
   for (std::size_t s = 0; s < scales.size(); ++s) {
     const bool last = s + 1 == scales.size();
     std::vector<Vec3> pts = detail::voxel_downsample(points, scales[s]);
@@ -354,25 +482,23 @@ SuperquadricFit fit_superquadric(const std::vector<Vec3>& points, const Superqua
       pts = points;
       log << " (too few: full cloud instead)";
     }
+    if (o.max_points > 0 && pts.size() > o.max_points) {
+      pts = detail::even_subsample(pts, o.max_points);
+      log << " (" << pts.size() << " kept)";
+    }
+    // Before the first scale larger than selection_points, only the best start goes on.
+    if (alive.size() > 1 && solved_any && o.selection_points > 0 && pts.size() > o.selection_points) {
+      keep_best(alive, log);
+    }
     for (Params& p : alive) {
       const int before = p.iterations;
       solve(pts, o, last, p);
       iterations += p.iterations - before;
       log << " [" << p.iterations - before << " it]";
     }
-    const bool select_now =
-        alive.size() > 1 && !selected && o.selection_points > 0 && pts.size() >= o.selection_points;
-    if (select_now || last) {
-      std::size_t best = 0;
-      for (std::size_t i = 1; i < alive.size(); ++i) {
-        if (alive[i].cost < alive[best].cost) best = i;
-      }
-      if (alive.size() > 1) log << " initialisation " << best << " of " << alive.size() << " kept;";
-      alive = {alive[best]};
-      selected = true;
-    } else {
-      log << ";";
-    }
+    solved_any = true;
+    if (last && alive.size() > 1) keep_best(alive, log);
+    log << ";";
   }
 
   const Params& p = alive.front();

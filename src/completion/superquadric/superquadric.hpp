@@ -81,11 +81,14 @@ struct SuperquadricOptions {
   double size_max = 0.0;
   /// Voxel sizes of the coarse-to-fine schedule (m), each >= 0, coarse first; 0 = the full cloud.
   /// Each scale fits the hash-grid centroids of its voxels, warm-started from the previous scale.
-  /// Duncan et al. (ICRA 2013) used 4 scales from 3 cm down to 3 mm, then the full cloud. A scale
+  /// Duncan et al. (ICRA 2013) used 4 scales from 3 cm down to 3 mm, then the full cloud; the 3 mm
+  /// scale is left out here: with the point budget (max_points) it holds about as many points as
+  /// the last scale and changed no completion of the generalization configs' tuning half by 0.01
+  /// mm (while costing a third of the fit). A scale
   /// with fewer than 22 points (2 × the 11 parameters) is skipped, and so is a voxel scale that
   /// keeps more than 80 % of the points when a finer scale follows; the last scale is always
   /// fitted (on the full cloud if its voxels leave fewer than 11 points). Empty = {0}.
-  std::vector<double> voxel_scales = {0.03, 0.01, 0.003, 0.0};
+  std::vector<double> voxel_scales = {0.03, 0.01, 0.0};
   /// Levenberg–Marquardt iteration limit per scale and per initialisation, >= 1. Default 100.
   int max_iterations = 100;
   /// Try several initial orientations (default true). The initial frame comes from PCA of the
@@ -99,11 +102,16 @@ struct SuperquadricOptions {
   /// (frames within 5° of one already tried are dropped). false: only z = the largest principal
   /// axis (or z = up when `up` is set).
   bool try_permutations = true;
-  /// The initialisations compete on every scale up to and including the first scale whose cloud
-  /// has at least this many points; from then on only the one with the lowest cost there
-  /// continues (the finer scales are the expensive ones). 0 = all compete up to the full cloud and
-  /// the lowest final cost wins. Default 300.
+  /// The initialisations compete on every scale of at most this many points; before the first
+  /// larger scale only the one with the lowest cost so far continues (the finer scales are the
+  /// expensive ones; when the first scale fitted is already larger, all compete on it). 0 = all
+  /// compete up to the full cloud and the lowest final cost wins. Default 300.
   std::size_t selection_points = 300;
+  /// Point budget of every scale: a scale with more points is fitted to this many of them, evenly
+  /// spaced in the cloud's order (which keeps the cloud's own density, as the full cloud has
+  /// it); 0 = no budget. Default 1000 (EMS, CVPR 2022, fits at most 3000): 1000 and 2000 gave the
+  /// same accuracy and completeness (to 0.01 mm) on the generalization configs' tuning half.
+  std::size_t max_points = 1000;
   /// Optional "rests on the table" prior (default off): the superquadric's lowest point along
   /// `table.normal` should not lie below the table. Implemented as a one-sided (hinge) residual
   /// table_weight·√N·√(abc)·2·p/h, p = the depth of the lowest point below the table (m), h = the
@@ -139,14 +147,16 @@ struct SuperquadricFit {
 /// \brief Fits a superquadric to points (Solina & Bajcsy 1990; paper eq. 2).
 ///
 /// Minimises Σ (√(abc)·(F^ε1(x; Λ) − 1))² over the 11 parameters Λ with Ceres'
-/// Levenberg–Marquardt, autodiff, single-threaded (docs/CONVENTIONS.md §5): half-axes bounded to
+/// Levenberg–Marquardt, analytic Jacobian (detail::superquadric_residual), single-threaded (docs/CONVENTIONS.md §5): half-axes bounded to
 /// [size_min, size_max], ε1, ε2 to [eps_min, eps_max], the centre free and the rotation a
 /// quaternion on a Ceres manifold. F^ε1 is evaluated in the log domain (log-sum-exp of
 /// (2/ε2)·log|x/a| and (2/ε2)·log|y/b|, times ε2/ε1, with (2/ε1)·log|z/c|, then exp(ε1·log F)),
 /// with |t| replaced by √(t² + 10⁻²⁴) so that a point on an axis stays finite. Coarse-to-fine over
 /// options.voxel_scales (Duncan et al. 2013), each scale warm-started from the previous one;
-/// several initial frames (see try_permutations, selection_points). Solves on coarse scales stop
-/// at a relative cost change (or step) of 10⁻⁶, the last scale's at 10⁻¹⁰; DENSE_NORMAL_CHOLESKY,
+/// several initial frames (see try_permutations, selection_points), at most max_points points a
+/// scale. Solves on coarse scales stop at a relative cost change (or step) of 10⁻⁴ (they only bring
+/// the next scale into its basin; 10⁻⁶ changed no completion of the generalization configs' tuning
+/// half by 0.01 mm and cost twice the iterations), the last scale's at 10⁻¹⁰; DENSE_NORMAL_CHOLESKY,
 /// no time limit (a time limit would make results depend on the machine). Deterministic: the same
 /// points and options give bit-identical results; nothing random is used.
 /// \param points cloud in the world frame (m), at least 11 finite points.

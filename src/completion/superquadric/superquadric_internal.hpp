@@ -14,6 +14,15 @@ Vec3 gradient_direction_local(const Vec3& x, const Vec3& size, double e1, double
 /// The point of the surface F = 1 on the ray from the centre through q (SQ frame), q != 0.
 Vec3 project_to_surface_local(const Vec3& q, const Vec3& size, double e1, double e2);
 
+/// Eq. 2's residual √(abc)·(F^ε1(x) − 1) of world point `p` for the parameters as the fit holds
+/// them (size a, b, c in m; eps ε1, ε2; centre in m; quat w, x, y, z SQ -> world, any norm), and
+/// its gradient with respect to those 12 numbers when `gradient` is not null (fit.cpp).
+double superquadric_residual(const double* size, const double* eps, const double* centre, const double* quat,
+                             const Vec3& p, double* gradient);
+
+/// `count` of `points` at evenly spaced indices (⌊i·n/count⌋), in order; all of them when n <= count.
+std::vector<Vec3> even_subsample(const std::vector<Vec3>& points, std::size_t count);
+
 /// Hash-grid centroid downsampling: one point per occupied voxel of edge `voxel` (m), the mean of
 /// its points, in the order the voxels are first met in `points`. voxel <= 0 returns a copy.
 std::vector<Vec3> voxel_downsample(const std::vector<Vec3>& points, double voxel);

@@ -1,6 +1,7 @@
 // Tests of completion/superquadric: the shape functions, the sampler and mesher, and the fit
 // (paper §III-A, eq. 1–2). Every expectation states why it must hold.
 #include "completion/superquadric/superquadric.hpp"
+#include "completion/superquadric/superquadric_internal.hpp"
 
 #include "eval/eval.hpp"
 
@@ -549,3 +550,33 @@ TEST(Fit, RejectsBadInputs) {
 
 }  // namespace
 }  // namespace symgrasp::completion
+
+// The fit's analytic Jacobian against central differences of the residual itself, at points
+// inside, outside and near the axes, for a rotated superquadric with an unnormalised quaternion
+// (the derivative through the normalisation is part of what is checked).
+TEST(SuperquadricFit, AnalyticJacobianMatchesCentralDifferences) {
+  using symgrasp::completion::detail::superquadric_residual;
+  double size[3] = {0.04, 0.03, 0.06}, eps[2] = {0.6, 1.3}, centre[3] = {0.1, -0.05, 0.8};
+  double quat[4] = {0.9, 0.2, -0.3, 0.25};  // |q| = 0.998..., not 1
+  double* blocks[4] = {size, eps, centre, quat};
+  const int sizes[4] = {3, 2, 3, 4};
+  const std::vector<symgrasp::Vec3> points = {{0.13, -0.02, 0.84}, {0.05, -0.09, 0.75}, {0.1, -0.05, 0.87},
+                                             {0.1001, -0.0499, 0.8}, {0.2, 0.1, 0.9}};
+  for (const symgrasp::Vec3& p : points) {
+    double g[12];
+    superquadric_residual(size, eps, centre, quat, p, g);
+    int k = 0;
+    for (int b = 0; b < 4; ++b)
+      for (int i = 0; i < sizes[b]; ++i, ++k) {
+        double& v = blocks[b][i];
+        const double h = 1e-7 * std::max(1.0, std::abs(v)), keep = v;
+        v = keep + h;
+        const double up = superquadric_residual(size, eps, centre, quat, p, nullptr);
+        v = keep - h;
+        const double down = superquadric_residual(size, eps, centre, quat, p, nullptr);
+        v = keep;
+        const double numeric = (up - down) / (2 * h);
+        EXPECT_NEAR(g[k], numeric, 1e-5 * std::max(1e-3, std::abs(numeric))) << "parameter " << k << " at " << p.transpose();
+      }
+  }
+}
