@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "io/io.hpp"
+#include "perception/neighbours.hpp"
 #include "perception/perception.hpp"
 #include "pipeline/pipeline.hpp"
 #include "sim/sim.hpp"
@@ -75,40 +76,50 @@ void BM_Perceive(benchmark::State& state) {
 }
 
 // perceive's steps one by one (the same calls perceive makes), each step's time a counter (ms,
-// the last iteration's): back-projection, the table's RANSAC, the points above it, Euclidean
-// clustering, the choice of k and the normals of the object's cluster.
+// the last iteration's): back-projection, the table's RANSAC and refit, the points above it, the
+// Euclidean clusters through the image, the choice of k and the normals of the object's cluster
+// (neighbours through the image).
 void BM_PerceiveSteps(benchmark::State& state) {
   const Stage& s = stage(int(state.range(0)));
   const sim::KinectCamera camera;
   const perception::PerceptionOptions o;
+  const Vec3 eye = camera.world_T_camera.translation();
   double ms[6] = {0, 0, 0, 0, 0, 0};
   for (auto _ : state) {
     Stopwatch clock;
-    const Cloud all = perception::back_project(s.frame.depth, camera.intrinsics, camera.world_T_camera, o.min_depth, o.max_depth);
+    std::vector<int> pixel;
+    const Cloud all = perception::back_project(s.frame.depth, camera.intrinsics, camera.world_T_camera, o.min_depth, o.max_depth, &pixel);
     ms[0] = clock.elapsed_ms();
-    clock = Stopwatch();
+    clock.restart();
     perception::TableFit table = perception::fit_table_plane(all.points, o);
     ms[1] = clock.elapsed_ms();
-    clock = Stopwatch();
+    clock.restart();
+    if (table.plane.signed_distance(eye) < 0) table.plane.normal = -table.plane.normal, table.plane.offset = -table.plane.offset;
     std::vector<Vec3> above;
-    for (const Vec3& p : all.points) {
-      const double h = std::abs(table.plane.signed_distance(p));
-      if (h >= o.object_min_height && h <= o.object_max_height) above.push_back(p);
+    std::vector<int> above_pixel;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const double h = table.plane.signed_distance(all.points[i]);
+      if (h >= o.object_min_height && h <= o.object_max_height) above.push_back(all.points[i]), above_pixel.push_back(pixel[i]);
     }
     ms[2] = clock.elapsed_ms();
-    clock = Stopwatch();
-    const auto clusters = perception::euclidean_clusters(above, o.cluster_tolerance, o.cluster_min_points, o.cluster_max_points);
+    clock.restart();
+    const auto clusters = perception::organized_euclidean_clusters(above, above_pixel, camera.intrinsics, camera.world_T_camera,
+                                                                   o.cluster_tolerance, o.cluster_min_points, o.cluster_max_points);
     ms[3] = clock.elapsed_ms();
     std::vector<Vec3> object;
+    std::vector<int> object_pixel;
     if (!clusters.empty())
-      for (int i : clusters.front()) object.push_back(above[std::size_t(i)]);
-    clock = Stopwatch();
-    const int k = perception::choose_normal_neighbours(object);
+      for (int i : clusters.front()) object.push_back(above[std::size_t(i)]), object_pixel.push_back(above_pixel[std::size_t(i)]);
+    clock.restart();
+    const auto neighbours = perception::detail::pixel_neighbours(object, object_pixel, camera.intrinsics, camera.world_T_camera);
+    const int k = perception::detail::choose_neighbours(object, *neighbours);
     ms[4] = clock.elapsed_ms();
-    clock = Stopwatch();
-    const Cloud normals = perception::estimate_normals(object, camera.world_T_camera.translation(), k);
+    clock.restart();
+    const Cloud normals = perception::detail::pca_normals(object, eye, k, *neighbours);
     ms[5] = clock.elapsed_ms();
     benchmark::DoNotOptimize(normals.normals.size());
+    state.counters["above_points"] = double(above.size());
+    state.counters["k"] = k;
   }
   const char* names[6] = {"back_project_ms", "table_ms", "above_ms", "clusters_ms", "choose_k_ms", "normals_ms"};
   for (int i = 0; i < 6; ++i) state.counters[names[i]] = ms[i];

@@ -2,7 +2,7 @@
 # one translation unit, pcl_backend.cpp; linked by component target, never ${PCL_LIBRARIES}
 # (docs/BUILDING.md, pitfall 1: the project strips VTK from pcl_features/pcl_2d).
 symgrasp_module(perception
-  SOURCES perception.cpp pcl_backend.cpp
+  SOURCES perception.cpp normals.cpp organized.cpp pcl_backend.cpp
   PUBLIC symgrasp::core
   PRIVATE pcl_common pcl_kdtree pcl_search pcl_features pcl_filters pcl_sample_consensus
           pcl_segmentation)

@@ -1,6 +1,7 @@
 // Perception without PCL headers: back-projection, the perceive pipeline and view_from_cloud.
 // The PCL steps are in pcl_backend.cpp.
 #include "perception/perception.hpp"
+#include "perception/neighbours.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,12 +42,23 @@ Cloud back_project(const Image<float>& depth, const Intrinsics& K, const Pose& w
                                 std::to_string(K.width) + "x" + std::to_string(K.height));
   Cloud cloud;
   if (pixel_index) pixel_index->clear();
+  const auto valid = [&](float z) { return std::isfinite(z) && z > 0.0f && double(z) >= min_depth && double(z) <= max_depth; };
+  const std::size_t count = std::size_t(std::count_if(depth.pixels.begin(), depth.pixels.end(), valid));
+  cloud.points.resize(count);
+  if (pixel_index) pixel_index->resize(count);
+  const Eigen::Matrix3d R = world_T_camera.linear();
+  const Vec3 t = world_T_camera.translation();
+  std::size_t n = 0;
   for (int v = 0; v < depth.height; ++v) {
+    const float* row = depth.pixels.data() + std::size_t(v) * std::size_t(depth.width);
+    const double y = (v - K.cy) / K.fy;
     for (int u = 0; u < depth.width; ++u) {
-      const double z = depth.at(u, v);
-      if (!std::isfinite(z) || !(z > 0.0) || z < min_depth || z > max_depth) continue;
-      cloud.points.push_back(world_T_camera * K.back_project(u, v, z));
-      if (pixel_index) pixel_index->push_back(v * depth.width + u);
+      const float zf = row[u];
+      if (!valid(zf)) continue;
+      const double z = zf;
+      cloud.points[n] = R * Vec3((u - K.cx) / K.fx * z, y * z, z) + t;
+      if (pixel_index) (*pixel_index)[n] = v * depth.width + u;
+      ++n;
     }
   }
   return cloud;
@@ -83,17 +95,20 @@ Perception perceive(const Image<float>& depth, const Intrinsics& K, const Pose& 
 
   const Vec3 camera = world_T_camera.translation();
   for (const std::vector<int>& cluster :
-       euclidean_clusters(above, options.cluster_tolerance, options.cluster_min_points,
-                          options.cluster_max_points)) {
+       organized_euclidean_clusters(above, above_pixel, K, world_T_camera, options.cluster_tolerance,
+                                    options.cluster_min_points, options.cluster_max_points)) {
     PerceivedObject object;
     std::vector<Vec3> points;
+    std::vector<int> pixels;
     points.reserve(cluster.size());
+    pixels.reserve(cluster.size());
     View& view = object.view;
     view.depth = depth;
     view.mask = Image<std::uint8_t>(depth.width, depth.height, 0);
     Vec3 sum = Vec3::Zero();
     for (int i : cluster) {
       points.push_back(above[i]);
+      pixels.push_back(above_pixel[i]);
       sum += above[i];
       view.mask.pixels[std::size_t(above_pixel[i])] = 255;
     }
@@ -102,8 +117,11 @@ Perception perceive(const Image<float>& depth, const Intrinsics& K, const Pose& 
     view.intrinsics = K;
     view.world_T_camera = world_T_camera;
     view.table = table;
-    view.cloud = estimate_normals(voxel_downsample(points, options.voxel_size), camera,
-                                  options.normal_neighbours);
+    // Without a voxel grid the points are pixels: their neighbours come from the image.
+    view.cloud = options.voxel_size > 0.0
+                     ? estimate_normals(voxel_downsample(points, options.voxel_size), camera, options.normal_neighbours)
+                     : detail::pca_normals(points, camera, options.normal_neighbours,
+                                           *detail::pixel_neighbours(points, pixels, K, world_T_camera));
     result.objects.push_back(std::move(object));
   }
   // Order by centroid, never by PCL's cluster order.

@@ -3,7 +3,9 @@
 // the dominant plane by RANSAC, the points a few millimetres and more above it are split into
 // objects by Euclidean clustering, and every object's cloud gets normals oriented toward the
 // camera. The table normal is the "up" that completion's symmetry search needs; nothing here reads
-// the simulator's ground truth.
+// the simulator's ground truth. A frame's points are pixels: its clusters and normal
+// neighbourhoods are found through the image (organized.cpp), exactly those a kd-tree would give,
+// in a tenth of the time; clouds from elsewhere use PCL's kd-tree.
 //
 // Units: metres throughout; depth is metres along the optical axis (0 = no return). Frames follow
 // docs/CONVENTIONS.md §2 (world: table top z = 0, +z up; camera: OpenCV x right, y down, z forward).
@@ -88,7 +90,7 @@ struct CloudScale {
   /// eigenvalue of the covariance of its 30 nearest neighbours (the spread off the local tangent
   /// plane; the statistic real capture sets are described by, about 1.1 mm for a Kinect v1 at 1 m).
   double noise = 0.0;
-  /// Points the medians were taken over (every m-th point, at most 2000); 0 for fewer than 30 points.
+  /// Points the medians were taken over (every m-th point, at most 500); 0 for fewer than 30 points.
   std::size_t samples = 0;
 };
 
@@ -129,13 +131,13 @@ int normal_neighbours_for(const CloudScale& scale, std::size_t point_count);
 int choose_normal_neighbours(const std::vector<Vec3>& points);
 
 /// \brief Unit normals by principal component analysis of each point's k nearest neighbours
-/// (Hoppe et al., "Surface reconstruction from unorganized points", SIGGRAPH 1992), with PCL's
-/// NormalEstimation over a kd-tree, each flipped to face `viewpoint`.
+/// (Hoppe et al., "Surface reconstruction from unorganized points", SIGGRAPH 1992), neighbours
+/// from PCL's kd-tree (perceive finds the same ones through the depth image), each flipped to face
+/// `viewpoint`.
 ///
-/// The viewpoint is set explicitly: PCL's default sensor origin is (0, 0, 0) (docs/BUILDING.md,
-/// pitfall 11). A point whose neighbourhood gives no normal (fewer than 3 neighbours: PCL
-/// returns NaN) gets the unit direction toward the viewpoint. Every returned
-/// normal n has |n| = 1 and n·(viewpoint − p) >= 0. Deterministic (single-threaded PCL).
+/// A point whose neighbourhood gives no normal (fewer than 3 neighbours, or all on a line) gets
+/// the unit direction toward the viewpoint. Every returned normal n has |n| = 1 and
+/// n·(viewpoint − p) >= 0. Deterministic.
 /// \param points points, metres (any frame; `viewpoint` in the same frame).
 /// \param viewpoint where the sensor was (m): normals are oriented toward it.
 /// \param k number of nearest neighbours (the point itself included), >= 3, or
@@ -154,13 +156,14 @@ std::vector<Vec3> voxel_downsample(const std::vector<Vec3>& points, double voxel
 /// A fitted table plane and the number of points within the inlier threshold of it.
 struct TableFit {
   Plane plane;               ///< unit normal pointing up (normal.z() > 0)
-  std::size_t inliers = 0;   ///< points within `table_inlier_threshold` of the RANSAC model
+  std::size_t inliers = 0;   ///< points within `table_inlier_threshold` of the RANSAC plane (the refit's points)
 };
 
 /// \brief The dominant plane of `world_points`, taken to be the table: RANSAC (Fischler & Bolles,
 /// "Random sample consensus", CACM 1981) with PCL's SACSegmentation (plane model, threshold
-/// `table_inlier_threshold`, at most `table_max_iterations` draws), then a least-squares refit to
-/// the inliers (optimized coefficients).
+/// `table_inlier_threshold`, at most `table_max_iterations` draws; hypotheses drawn and scored on
+/// at most 20 000 evenly spaced points), then a least-squares (PCA) refit to every point within
+/// the threshold of the RANSAC plane.
 ///
 /// Deterministic: SACSegmentation is constructed with random = false (constant seed).
 /// \param world_points points in the world frame, metres.
@@ -184,6 +187,22 @@ TableFit fit_table_plane(const std::vector<Vec3>& world_points, const Perception
 std::vector<std::vector<int>> euclidean_clusters(const std::vector<Vec3>& points, double tolerance,
                                                  int min_points, int max_points);
 
+/// \brief The same clusters as `euclidean_clusters` for points that came from pixels of a depth
+/// image (`back_project`'s pixel_index), found through the image instead of a kd-tree: every pair
+/// of points closer than `tolerance` is joined, scanning for each point the pixel window that holds
+/// every point within `tolerance` of it (its half-width from the point's depth and the focal
+/// length), so the components are exactly the Euclidean ones.
+/// \param points points, metres, world frame.
+/// \param pixel_of_point each point's pixel v·width + u in an image of K's size (distinct pixels).
+/// \param K, world_T_camera the image's intrinsics and camera pose.
+/// \param tolerance linking distance (m), > 0; \param min_points, max_points as euclidean_clusters.
+/// \return as euclidean_clusters: indices sorted, clusters ordered by their smallest index.
+/// \throws std::invalid_argument if tolerance <= 0 or a pixel is outside the image or repeated.
+std::vector<std::vector<int>> organized_euclidean_clusters(const std::vector<Vec3>& points,
+                                                           const std::vector<int>& pixel_of_point, const Intrinsics& K,
+                                                           const Pose& world_T_camera, double tolerance, int min_points,
+                                                           int max_points);
+
 /// One object found by `perceive`.
 struct PerceivedObject {
   View view;              ///< complete View: depth, mask, intrinsics, pose, cloud with normals, table
@@ -203,12 +222,14 @@ struct Perception {
 ///
 /// Back-projects the valid pixels (`back_project`), fits the table (`fit_table_plane`), keeps the
 /// points whose signed distance above the plane (along its up normal) lies in
-/// [object_min_height, object_max_height], clusters them (`euclidean_clusters`) and builds one
+/// [object_min_height, object_max_height], clusters them (`organized_euclidean_clusters`: the
+/// Euclidean clusters, found through the image) and builds one
 /// complete `View` per cluster: `depth` is the input image, `mask` is 255 on the cluster's pixels,
 /// `intrinsics` and `world_T_camera` are the inputs, `table` the fitted plane with its normal turned
 /// toward the camera (up in the world frame; the same in a real capture's camera frame), and `cloud` the
 /// cluster's points (voxel-downsampled when voxel_size > 0) with normals (`estimate_normals`,
-/// k = normal_neighbours, by default chosen per cluster from its spacing and noise) toward the camera position world_T_camera.translation().
+/// k = normal_neighbours, by default chosen per cluster from its spacing and noise; the neighbours
+/// found through the image, the same as a kd-tree's) toward the camera position world_T_camera.translation().
 /// \param depth depth image, metres along the optical axis, 0 = no return; size K.width × K.height.
 /// \param K intrinsics of `depth`.
 /// \param world_T_camera camera pose.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/core.hpp"
+#include "perception/neighbours.hpp"
 #include "perception/perception.hpp"
 
 using namespace symgrasp;
@@ -436,7 +437,7 @@ TEST(CloudScale, MeasuresTheSpacingAndTheNoiseOfANoisyPlane) {
   // filling a disc only roughly (10 %); the residual off a 30-point local plane is σ up to the
   // (k − 3)/k of a fitted plane's degrees of freedom and the sampling of the median.
   const CloudScale s = measure_cloud_scale(noisy_grid(60, 2.5 * kMm, 1.0 * kMm, 1));
-  EXPECT_GT(s.samples, 1000u);
+  EXPECT_EQ(s.samples, 450u);  // every 8th of the 3600 points: at most 500 samples
   EXPECT_NEAR(s.spacing, 2.5 * kMm, 0.25 * kMm);
   EXPECT_NEAR(s.noise, 0.95 * kMm, 0.12 * kMm);
   // Noise-free, the residual vanishes; the spacing is still the pitch.
@@ -649,3 +650,80 @@ TEST(ViewFromCloud, OrientsNormalsTowardTheViewpointAndSetsPoseAndTable) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// The organized steps perceive takes against the kd-tree ones they replace: the same clusters, the
+// same neighbours (up to ties at the k-th distance), hence the same normals.
+
+namespace {
+
+/// The noisy frame's points within [3 mm, 0.5 m] above the true table, with their pixels.
+struct AboveTable {
+  std::vector<Vec3> points;
+  std::vector<int> pixels;
+};
+
+AboveTable above_table(const Fixture& f) {
+  std::vector<int> pixel;
+  const Cloud all = back_project(f.noisy, f.scene.K, f.scene.world_T_camera, 0.5, 4.0, &pixel);
+  AboveTable a;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.points[i].z() >= 0.003 && all.points[i].z() <= 0.5) a.points.push_back(all.points[i]), a.pixels.push_back(pixel[i]);
+  return a;
+}
+
+}  // namespace
+
+TEST(OrganizedClusters, AreTheEuclideanClustersFoundThroughTheImage) {
+  const AboveTable a = above_table(fixture());
+  ASSERT_GT(a.points.size(), 1000u);
+  for (double tolerance : {0.004, 0.01, 0.03}) {
+    const auto organized = organized_euclidean_clusters(a.points, a.pixels, fixture().scene.K, fixture().scene.world_T_camera,
+                                                        tolerance, 1, 1000000);
+    const auto kdtree = euclidean_clusters(a.points, tolerance, 1, 1000000);
+    EXPECT_EQ(organized, kdtree) << "tolerance " << tolerance;
+  }
+  EXPECT_THROW(organized_euclidean_clusters(a.points, std::vector<int>(a.points.size(), 0), fixture().scene.K,
+                                            fixture().scene.world_T_camera, 0.01, 1, 10),
+               std::invalid_argument);  // two points on one pixel
+}
+
+TEST(PixelNeighbours, AreTheKdTreesNearestNeighbours) {
+  const Fixture& f = fixture();
+  const View& box = box_view(f.seen_noisy);
+  // The box's cluster again, with its pixels (perceive keeps the points in pixel order).
+  const AboveTable a = above_table(f);
+  std::vector<Vec3> points;
+  std::vector<int> pixels;
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    if (box.mask.pixels[std::size_t(a.pixels[i])]) points.push_back(a.points[i]), pixels.push_back(a.pixels[i]);
+  ASSERT_GT(points.size(), 500u);
+  const auto grid = detail::pixel_neighbours(points, pixels, f.scene.K, f.scene.world_T_camera);
+  const auto tree = detail::kdtree_neighbours(points);
+  for (int k : {10, 30, 100}) {
+    std::size_t differ = 0;
+    std::vector<int> g, t;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      grid->nearest(i, k, g);
+      tree->nearest(i, k, t);
+      ASSERT_EQ(g.size(), t.size());
+      std::sort(g.begin(), g.end());
+      std::sort(t.begin(), t.end());
+      if (g == t) continue;
+      ++differ;
+      // A different set can only swap points at the k-th distance (the kd-tree measures in float).
+      double kth = 0;
+      for (int j : t) kth = std::max(kth, (points[std::size_t(j)] - points[i]).norm());
+      for (int j : g) EXPECT_NEAR((points[std::size_t(j)] - points[i]).norm(), std::min(kth, (points[std::size_t(j)] - points[i]).norm()), 1e-6);
+      for (int j : g)
+        if (!std::binary_search(t.begin(), t.end(), j)) EXPECT_NEAR((points[std::size_t(j)] - points[i]).norm(), kth, 1e-6);
+    }
+    EXPECT_LT(differ, points.size() / 100) << "k " << k;
+  }
+  // The normals perceive gives are those of the kd-tree's neighbourhoods.
+  const Cloud by_tree = estimate_normals(points, f.scene.world_T_camera.translation(), 30);
+  const Cloud by_grid = detail::pca_normals(points, f.scene.world_T_camera.translation(), 30, *grid);
+  double worst = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) worst = std::max(worst, angle_deg(by_tree.normals[i], by_grid.normals[i]));
+  EXPECT_LT(worst, 1.0);
+}

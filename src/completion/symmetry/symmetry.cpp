@@ -323,8 +323,12 @@ PlaneScore score_plane(const View& input, const Plane& plane, const SymmetryOpti
   Plane p = plane;
   const double norm = p.normal.norm();
   if (!(norm > 0.0)) throw std::invalid_argument("score_plane: the plane's normal must be non-zero");
-  p.normal /= norm;
-  p.offset /= norm;
+  // A unit normal to rounding (the search's planes) is scored as given, bit for bit as the search
+  // scored it; dividing by a norm of 1 - 1e-16 moves the last bits.
+  if (std::abs(norm - 1.0) > 1e-12) {
+    p.normal /= norm;
+    p.offset /= norm;
+  }
   const Score s = scorer.score(p);
   PlaneScore out;
   out.delta1_px = s.delta1;
