@@ -161,6 +161,25 @@ void BM_Complete(benchmark::State& state, pipeline::Method method) {
   state.counters["points"] = double(s.view.cloud.size());
 }
 
+// A view to its completion as bench complete --scene runs it: perception of the frame, then the
+// method on the object's View with the perceived table.
+void BM_ViewToCompletion(benchmark::State& state, pipeline::Method method) {
+  const Stage& s = stage(int(state.range(0)));
+  const sim::KinectCamera camera;
+  pipeline::CompletionSpec spec;
+  spec.method = method;
+  std::string status;
+  for (auto _ : state) {
+    const perception::Perception p =
+        perception::perceive(s.frame.depth, camera.intrinsics, camera.world_T_camera, perception::PerceptionOptions{});
+    const View& view = p.objects.front().view;
+    const pipeline::Completion c = pipeline::complete(view, view.table, spec);
+    status = pipeline::StatusToString(c.status);
+    benchmark::DoNotOptimize(c.completed.points.size());
+  }
+  state.SetLabel(std::string(kObjects[state.range(0)]) + ", " + status);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The mirrored superquadric (symmetry search + fit) against the view's size, on the shared meshes'
 // Table I stand-ins (apple, milk carton, soup can for the jam jar, pudding box for the raisins,
@@ -252,14 +271,17 @@ void BM_MirroredSuperquadricOnMeshes(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Simulate)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Perceive)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PerceiveSteps)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PerceiveFixedK)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Complete, superquadric_symmetry, pipeline::Method::kSuperquadricSymmetry)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Complete, superquadric, pipeline::Method::kSuperquadric)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Complete, extrusion, pipeline::Method::kExtrusion)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-
+// Each stage three times: the aggregates (mean, median, spread) are what is printed.
+#define SYMGRASP_STAGE ->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Repetitions(3)->ReportAggregatesOnly(true)
+BENCHMARK(BM_Simulate) SYMGRASP_STAGE;
+BENCHMARK(BM_Perceive) SYMGRASP_STAGE;
+BENCHMARK(BM_PerceiveSteps) SYMGRASP_STAGE;
+BENCHMARK(BM_PerceiveFixedK) SYMGRASP_STAGE;
+BENCHMARK_CAPTURE(BM_Complete, superquadric_symmetry, pipeline::Method::kSuperquadricSymmetry) SYMGRASP_STAGE;
+BENCHMARK_CAPTURE(BM_Complete, superquadric, pipeline::Method::kSuperquadric) SYMGRASP_STAGE;
+BENCHMARK_CAPTURE(BM_Complete, extrusion, pipeline::Method::kExtrusion) SYMGRASP_STAGE;
+BENCHMARK_CAPTURE(BM_ViewToCompletion, superquadric_symmetry, pipeline::Method::kSuperquadricSymmetry) SYMGRASP_STAGE;
+BENCHMARK_CAPTURE(BM_ViewToCompletion, extrusion, pipeline::Method::kExtrusion) SYMGRASP_STAGE;
 BENCHMARK(BM_MirroredSuperquadricOnMeshes)->Arg(1000)->Arg(3000)->Arg(8000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 BENCHMARK_MAIN();

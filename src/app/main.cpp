@@ -25,7 +25,8 @@ int run_in_verbs_library(const symgrasp::app::BenchCommand& command) {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::filesystem::path library = (ec ? std::filesystem::path(".") : exe.parent_path()) / "libsymgrasp_bench_verbs.so";
-  void* handle = ::dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // RTLD_LAZY: functions bind on first call; binding all of ~180 libraries eagerly took 0.5 s.
+  void* handle = ::dlopen(library.c_str(), RTLD_LAZY | RTLD_LOCAL);
   if (!handle) {
     spdlog::error("cannot load the verbs library {}: {} (rebuild: scripts/build)", library.string(), ::dlerror());
     return int(ExitCode::kInternal);

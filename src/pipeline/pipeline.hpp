@@ -130,7 +130,10 @@ struct CompletionSpec {
   int lathe_segments = 72;              ///< facets around a lathe mesh's axis. Default 72.
   completion::PoissonOptions poisson;   ///< with extrusion_mesh = poisson
   std::size_t poisson_max_points = 20000;  ///< Poisson meshes the cloud thinned to this (0: all)
-  int superquadric_mesh_resolution = 64;   ///< mesh_superquadric's resolution. Default 64.
+  /// mesh_superquadric's resolution (subdivisions per box edge: 2 × 32² triangles on each of the
+  /// six box faces, 12 288 in all). Default 32: 64 gave the same accuracy and completeness to
+  /// 0.03 mm on both halves of the generalization configs at four times the meshing time.
+  int superquadric_mesh_resolution = 32;
   std::size_t superquadric_samples = 5000;  ///< points of a superquadric's completed cloud
   VerdictOptions verdict;
   /// Seed of the completion's random stream (with the View's digest: `completion_stream`).

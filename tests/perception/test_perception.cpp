@@ -715,8 +715,11 @@ TEST(PixelNeighbours, AreTheKdTreesNearestNeighbours) {
       double kth = 0;
       for (int j : t) kth = std::max(kth, (points[std::size_t(j)] - points[i]).norm());
       for (int j : g) EXPECT_NEAR((points[std::size_t(j)] - points[i]).norm(), std::min(kth, (points[std::size_t(j)] - points[i]).norm()), 1e-6);
-      for (int j : g)
-        if (!std::binary_search(t.begin(), t.end(), j)) EXPECT_NEAR((points[std::size_t(j)] - points[i]).norm(), kth, 1e-6);
+      for (int j : g) {
+        if (!std::binary_search(t.begin(), t.end(), j)) {
+          EXPECT_NEAR((points[std::size_t(j)] - points[i]).norm(), kth, 1e-6);
+        }
+      }
     }
     EXPECT_LT(differ, points.size() / 100) << "k " << k;
   }

@@ -83,38 +83,51 @@ double quantile_of(std::vector<double> v, double q) {
 /// One grid pass: bilinear (soft) binning of the (r, h) points into a grid padded by a ring of
 /// virtual cells (mass landing there is dropped), then Σ_i Σ_{j∈N4(i)} |c_i − c_j| over the real
 /// cells, the ring counting as 0. `shift` offsets the cell centres by that fraction of a cell.
-double grid_contrast(const std::vector<Vec2>& rh, const EnergyGrid& g, double shift,
-                     std::vector<double>& buf) {
-  const int W = g.r_cells + 2, H = g.h_cells + 2;  // padded
-  buf.assign(static_cast<std::size_t>(W) * H, 0.0);
-  const double w = 1.0 / static_cast<double>(rh.size());
-  for (const Vec2& q : rh) {
-    // Continuous cell coordinate: cell i's centre at i + 0.5 - shift (+1 for the padding ring).
-    const double gr = q.x() / g.r_cell - 0.5 + shift + 1.0;
-    const double gh = (q.y() - g.h_min) / g.h_cell - 0.5 + shift + 1.0;
-    const double fr = std::floor(gr), fh = std::floor(gh);
-    if (!(fr >= 0.0 && fh >= 0.0 && fr < W - 1 && fh < H - 1)) continue;
-    const int i = static_cast<int>(fr), j = static_cast<int>(fh);
-    const double tr = gr - fr, th = gh - fh;
-    double* row0 = &buf[static_cast<std::size_t>(j) * W + i];
-    double* row1 = row0 + W;
-    row0[0] += w * (1 - tr) * (1 - th);
-    row0[1] += w * tr * (1 - th);
-    row1[0] += w * (1 - tr) * th;
-    row1[1] += w * tr * th;
-  }
+/// Bilinear (soft) binning of `rh` into the padded grid `buf` with the cells' centres shifted by
+/// `shift` cells; mass that falls on the padding ring is cleared (it left the grid).
+inline void splat(const Vec2& q, const EnergyGrid& g, double shift, double w, int W, int H, double* buf) {
+  // Continuous cell coordinate: cell i's centre at i + 0.5 - shift (+1 for the padding ring).
+  const double gr = q.x() / g.r_cell - 0.5 + shift + 1.0;
+  const double gh = (q.y() - g.h_min) / g.h_cell - 0.5 + shift + 1.0;
+  const double fr = std::floor(gr), fh = std::floor(gh);
+  if (!(fr >= 0.0 && fh >= 0.0 && fr < W - 1 && fh < H - 1)) return;
+  const int i = static_cast<int>(fr), j = static_cast<int>(fh);
+  const double tr = gr - fr, th = gh - fh;
+  double* row0 = buf + static_cast<std::size_t>(j) * W + i;
+  double* row1 = row0 + W;
+  row0[0] += w * (1 - tr) * (1 - th);
+  row0[1] += w * tr * (1 - th);
+  row1[0] += w * (1 - tr) * th;
+  row1[1] += w * tr * th;
+}
+
+/// Σ over the grid's inner cells of |v − each of its four neighbours| (eq. 3's contrast).
+double contrast(double* buf, int W, int H) {
   // Clear the ring: mass there left the grid.
   for (int x = 0; x < W; ++x) buf[x] = buf[static_cast<std::size_t>(H - 1) * W + x] = 0.0;
   for (int y = 0; y < H; ++y) buf[static_cast<std::size_t>(y) * W] = buf[static_cast<std::size_t>(y) * W + W - 1] = 0.0;
   double sum = 0.0;
   for (int y = 1; y < H - 1; ++y) {
-    const double* c = &buf[static_cast<std::size_t>(y) * W];
+    const double* c = buf + static_cast<std::size_t>(y) * W;
     for (int x = 1; x < W - 1; ++x) {
       const double v = c[x];
       sum += std::abs(v - c[x - 1]) + std::abs(v - c[x + 1]) + std::abs(v - c[x - W]) + std::abs(v - c[x + W]);
     }
   }
   return sum;
+}
+
+/// The contrasts of the two staggered grids (shifts 0 and ½ cell), binned in one pass over the points.
+std::pair<double, double> grid_contrasts(const std::vector<Vec2>& rh, const EnergyGrid& g, std::vector<double>& buf) {
+  const int W = g.r_cells + 2, H = g.h_cells + 2;  // padded
+  const std::size_t cells = static_cast<std::size_t>(W) * H;
+  buf.assign(2 * cells, 0.0);
+  const double w = 1.0 / static_cast<double>(rh.size());
+  for (const Vec2& q : rh) {
+    splat(q, g, 0.0, w, W, H, buf.data());
+    splat(q, g, 0.5, w, W, H, buf.data() + cells);
+  }
+  return {contrast(buf.data(), W, H), contrast(buf.data() + cells, W, H)};
 }
 
 void to_rh(const std::vector<Vec3>& points, const Line& axis, std::vector<Vec2>& rh) {
@@ -214,7 +227,8 @@ double rotational_energy(const std::vector<Vec3>& points, const Line& axis, cons
   // of one isolated point depends on where it falls in its cell (2·max(t, 1 − t) per direction),
   // which would pull the profile onto cell centres; the average over the two phases is exactly
   // constant, so only the points' concentration counts.
-  const double sum = 0.5 * (grid_contrast(rh, grid, 0.0, buf) + grid_contrast(rh, grid, 0.5, buf));
+  const auto [c0, c1] = grid_contrasts(rh, grid, buf);
+  const double sum = 0.5 * (c0 + c1);
   const double M = static_cast<double>(grid.r_cells) * grid.h_cells, N = 4.0;
   // Minimize −E: the true axis maximizes the contrast (see the header).
   return -sum / (M * N);
