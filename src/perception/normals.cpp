@@ -54,7 +54,7 @@ CloudScale cloud_scale(const std::vector<Vec3>& points, const Neighbours& neighb
     neighbours.nearest(i, k, index);
     if (int(index.size()) < k) continue;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(covariance_of(points, index), Eigen::EigenvaluesOnly);  // closed form: 3 x 3
+    eig.compute(covariance_of(points, index), Eigen::EigenvaluesOnly);  // iterative: see pca_normals
     const Vec3 lambda = eig.eigenvalues().cwiseMax(0.0);  // ascending
     residual.push_back(std::sqrt(lambda(0)));
     // k points uniform over a disc of radius r have in-plane variances r²/4 each: the disc's area
@@ -110,7 +110,9 @@ Cloud pca_normals(const std::vector<Vec3>& points, const Vec3& viewpoint, int k,
     Vec3 n = to_vp;  // too few neighbours (or a degenerate neighbourhood): face the sensor
     if (index.size() >= 3) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(covariance_of(points, index));  // closed form: 3 x 3
+      // Iterative, not computeDirect: the closed form's smallest eigenvector is inaccurate when the
+      // two in-plane eigenvalues are close (flat faces then read as curved).
+      eig.compute(covariance_of(points, index));
       const Vec3 smallest = eig.eigenvectors().col(0);
       if (smallest.allFinite() && eig.eigenvalues()(1) > 0.0) n = smallest.dot(to_vp) < 0.0 ? Vec3(-smallest) : smallest;
     }
