@@ -19,7 +19,7 @@ option(SYMGRASP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" O
 # library is built for SSE2, so -march=native crashes PCL (docs/BUILDING.md, pitfall 2).
 add_compile_options(-march=x86-64-v2 -Wall -Wextra -Wpedantic)
 
-# Reliability builds (issue 8). SYMGRASP_SANITIZE: ASan + UBSan for the unit tests (build-san,
+# Reliability builds. SYMGRASP_SANITIZE: ASan + UBSan for the unit tests (build-san,
 # scripts/test --sanitize). SYMGRASP_FUZZ: clang's libFuzzer targets of fuzz/ (build-fuzz,
 # scripts/fuzz). Both need Eigen's own alignment off under ASan, and PCL then works (docs/BUILDING.md,
 # pitfall 3); Debian's gcc drops --as-needed under -fsanitize (pitfall 5), so it is given again.

@@ -93,8 +93,10 @@ void log_outcome(const pipeline::Completion& c, const std::string& what) {
 }
 
 /// One cloud completed into `dir`: its completion's outcome (InputError for a bad file or option).
-pipeline::Completion complete_one_cloud(const CompleteOptions& options, const fs::path& file, const fs::path& dir,
-                                        const pipeline::CompletionSpec& spec, const perception::PerceptionOptions& perception) {
+/// `given` is the --table or --table-file plane in the cloud files' units (read once for all clouds).
+pipeline::Completion complete_one_cloud(const CompleteOptions& options, const std::optional<Plane>& given,
+                                        const fs::path& file, const fs::path& dir, const pipeline::CompletionSpec& spec,
+                                        const perception::PerceptionOptions& perception) {
   // The viewpoint and the table are in the cloud's frame and units: converted with the points.
   io::CloudUnits units;
   units.automatic = options.units == "auto";
@@ -103,7 +105,7 @@ pipeline::Completion complete_one_cloud(const CompleteOptions& options, const fs
   double scale = 1.0;
   const Cloud cloud = io::read_cloud(file, nullptr, units, &scale);
   const Vec3 viewpoint = options.viewpoint * scale;
-  std::optional<Plane> table = given_table(options);
+  std::optional<Plane> table = given;
   if (table) table->offset *= scale;
   {
     Vec3 centroid = Vec3::Zero();
@@ -156,11 +158,11 @@ int complete_clouds(const CompleteOptions& options, const pipeline::CompletionSp
                     const perception::PerceptionOptions& perception) {
   if (options.up && !(options.up->allFinite() && options.up->norm() > 1e-12))
     throw InputError("--up must be a non-zero finite vector");
-  (void)given_table(options);  // a bad --table is bad input before any cloud is read
+  const std::optional<Plane> table = given_table(options);  // bad input before any cloud is read
   const std::vector<fs::path> files = cloud_files(options.clouds);
   const bool single = files.size() == 1 && !fs::is_directory(options.clouds.front());
   if (single) {
-    const pipeline::Completion c = complete_one_cloud(options, files.front(), options.out, spec, perception);
+    const pipeline::Completion c = complete_one_cloud(options, table, files.front(), options.out, spec, perception);
     return c.completed_shape() ? int(ExitCode::kOk) : int(ExitCode::kNoCompletion);
   }
   // Several: out/STEM/ each; two files must not share a folder.
@@ -179,7 +181,7 @@ int complete_clouds(const CompleteOptions& options, const pipeline::CompletionSp
     entry["cloud"] = f.string();
     entry["folder"] = folder;
     try {
-      const pipeline::Completion c = complete_one_cloud(options, f, options.out / folder, spec, perception);
+      const pipeline::Completion c = complete_one_cloud(options, table, f, options.out / folder, spec, perception);
       entry["status"] = pipeline::StatusToString(c.status);
       entry["reason"] = c.reason;
       entry["total_ms"] = c.times.total_ms;

@@ -133,9 +133,7 @@ Pose table_frame(const Plane& table, const Vec3& centre) {
 /// from the side (a quarter turn about the table normal, a little above).
 void add_view_figure(ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v, const std::string& method,
                      const Cloud& cloud, const Plane& table, const pipeline::Completion& c) {
-  const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
-  const Box3 seen = bounding_box(cloud.points);
-  const Pose T = table_frame(table, seen.center());
+  const Pose T = table_frame(table, bounding_box(cloud.points).center());
   std::vector<Vec3> points;
   for (const Vec3& p : cloud.points) points.push_back(T * p);
   Box3 box = bounding_box(points);
@@ -143,13 +141,14 @@ void add_view_figure(ExperimentContext& ctx, const CapturesSettings& s, const Ca
   f.width = 640;
   f.height = 480;
   if (!c.mesh.empty()) {
-    f.meshes.emplace_back(transformed(c.mesh, T), colours::completion);
-  } else if (!shape.empty()) {
+    Mesh mesh = transformed(c.mesh, T);
+    for (const Vec3& p : mesh.vertices) box.extend(p);
+    f.meshes.emplace_back(std::move(mesh), colours::completion);
+  } else if (!c.completed.points.empty()) {
     std::vector<Vec3> completed;
-    for (const Vec3& p : shape) completed.push_back(T * p), box.extend(completed.back());
+    for (const Vec3& p : c.completed.points) completed.push_back(T * p), box.extend(completed.back());
     f.points.emplace_back(std::move(completed), colours::completion);
   }
-  for (const Vec3& p : c.mesh.vertices) box.extend(T * p);
   f.points.emplace_back(std::move(points), colours::observed);
   f.focus = box.center();
   f.radius = 0.5 * box.extents().maxCoeff() + 0.02;
@@ -523,7 +522,7 @@ std::function<void(ExperimentContext&)> prepare_captures(const io::ConfigSection
   if (units != "m" || vp != std::vector<double>{0, 0, 0})
     c.fail(units != "m" ? "units" : "viewpoint", "is not read with captures.simulate: true (metres, the camera at the origin)");
   auto simulation = prepare_simulated_captures(config);
-  return [s, simulation](ExperimentContext& ctx) mutable {
+  return [s, simulation](ExperimentContext& ctx) {
     if (ctx.sharded()) throw InputError("captures.simulate: a sharded run would simulate part of the folder; simulate "
                                         "it first (experiment simulate, outputs.captures: true) and shard captures on it");
     simulation(ctx);

@@ -95,6 +95,9 @@ struct Line {
 // Mesh measurements (mesh_measures.cpp).
 
 Box3 bounding_box(const std::vector<Vec3>& points);
+/// `count` of `points` at evenly spaced indices (⌊i·n/count⌋), in order: a cloud thinned keeping
+/// its own density; all of them when n <= count.
+std::vector<Vec3> evenly_spaced(const std::vector<Vec3>& points, std::size_t count);
 double surface_area(const Mesh& mesh);  ///< m²
 /// Signed volume by the divergence theorem, m³; positive for a closed outward-oriented mesh.
 double signed_volume(const Mesh& mesh);

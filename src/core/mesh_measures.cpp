@@ -8,6 +8,14 @@
 
 namespace symgrasp {
 
+std::vector<Vec3> evenly_spaced(const std::vector<Vec3>& points, std::size_t count) {
+  if (points.size() <= count) return points;
+  std::vector<Vec3> out;
+  out.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) out.push_back(points[i * points.size() / count]);
+  return out;
+}
+
 Box3 bounding_box(const std::vector<Vec3>& points) {
   Box3 box;
   for (const Vec3& p : points) box.extend(p);

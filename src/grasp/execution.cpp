@@ -1,5 +1,5 @@
 // Simulated execution of a planned grasp on the ground-truth object, replacing the paper's
-// physical trials (DESIGN §9): calibration error, approach, closing, friction and lifting.
+// physical trials (docs/CONVENTIONS.md §12): calibration error, approach, closing, friction and lifting.
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -141,7 +141,7 @@ const char* to_string(Verdict v);
 
 /// Parameters of the geometric checks.
 struct CheckOptions {
-  double friction = 0.5;           ///< Coulomb μ: cone half-angle atan(μ) = 26.6° (DESIGN §9)
+  double friction = 0.5;           ///< Coulomb μ: cone half-angle atan(μ) = 26.6° (docs/CONVENTIONS.md §12)
   double approach_sweep = 0.10;    ///< m, the gripper approaches from this far back along the approach
   /// m, reject grasps whose contact axis passes farther than this (horizontally, across the axis)
   /// from the completed shape's centre of mass: the object would pivot out when lifted (the same
@@ -198,7 +198,7 @@ struct ArmReach {
 // Planning (planner.cpp)
 
 /// The symmetry a completion offers for sweeping grasps: none (a superquadric), rotation φ about
-/// an axis, or translation α along one (DESIGN §9).
+/// an axis, or translation α along one (the paper §IV, docs/CONVENTIONS.md §12).
 struct GraspFamily {
   enum class Kind { none, rotational, linear };
   Kind kind = Kind::none;
@@ -223,7 +223,7 @@ struct PlannerOptions {
   /// the approach (the axis of a can, the middle of a cup's wall) is always tried as well.
   std::vector<double> depths{0.005, 0.015, 0.025, 0.035};
   /// Superquadric candidates: offsets of the grasp centre along the up-most shape axis, as
-  /// fractions of the half extent (three heights, DESIGN §9 / issue 6).
+  /// fractions of the half extent (three heights; docs/CONVENTIONS.md §12).
   std::vector<double> superquadric_heights{-0.5, 0.0, 0.5};
   /// Seeds closer than these in centre (m) and direction (rad) count as one grasp.
   double duplicate_distance = 0.004;
@@ -258,7 +258,7 @@ class GraspPlanner {
   /// k·δα along, the axis: every member is checked again (collisions, width, IK).
   GraspPlan plan(const GraspFamily& family, RandomStream& rng) const;
 
-  /// \brief Superquadric candidates (DESIGN §9): approaches along the shape's principal axes that do
+  /// \brief Superquadric candidates (docs/CONVENTIONS.md §12): approaches along the shape's principal axes that do
   /// not come up from below the table, closing along each perpendicular axis, centres at
   /// `superquadric_heights` along the up-most axis: tens of candidates, checked on the mesh.
   /// \param world_T_shape the superquadric's frame; \param half_extents its half axes, m.
@@ -328,7 +328,7 @@ std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& a
 // ---------------------------------------------------------------------------------------------
 // Simulated execution on the ground truth (execution.cpp)
 
-/// Calibration noise and success rules of a simulated grasp execution (DESIGN §9, issue 6).
+/// Calibration noise and success rules of a simulated grasp execution (docs/CONVENTIONS.md §12).
 struct ExecutionOptions {
   double sigma_translation = 0.005;                              ///< m, per axis
   double sigma_rotation = 2.0 * 3.14159265358979323846 / 180.0;  ///< rad, about a random axis

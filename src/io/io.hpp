@@ -27,7 +27,7 @@ LengthUnit parse_length_unit(const std::string& text);  ///< "auto" | "mm" | "cm
 double metres_per_unit(LengthUnit unit);                 ///< 0.001, 0.01, 1; not for kAuto
 std::string to_string(LengthUnit unit);
 
-/// How to bring an imported mesh into the object frame (DESIGN §4).
+/// How to bring an imported mesh into the object frame (docs/CONVENTIONS.md §6).
 struct MeshImportOptions {
   LengthUnit units = LengthUnit::kAuto;  ///< unit of the file's coordinates
   /// Axis of the file that points up: "x", "y", "z", "-x", "-y", "-z", or "auto" = "y" for glTF

@@ -1,4 +1,4 @@
-// Mesh import through assimp and normalization into the object frame (DESIGN §4).
+// Mesh import through assimp and normalization into the object frame (docs/CONVENTIONS.md §6).
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/MemoryIOWrapper.h>

@@ -1,4 +1,4 @@
-# perception: depth image -> table plane + one View per object (DESIGN §6). PCL is private and in
+# perception: depth image -> table plane + one View per object (docs/CONVENTIONS.md §4). PCL is private and in
 # one translation unit, pcl_backend.cpp; linked by component target, never ${PCL_LIBRARIES}
 # (docs/BUILDING.md, pitfall 1: the project strips VTK from pcl_features/pcl_2d).
 symgrasp_module(perception

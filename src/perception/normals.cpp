@@ -133,6 +133,7 @@ int normal_neighbours_for(const CloudScale& scale, std::size_t point_count) {
 }
 
 int choose_normal_neighbours(const std::vector<Vec3>& points) {
+  // A cloud too small to measure gets the floor without a kd-tree (PCL refuses an empty one).
   if (points.size() < 30) return normal_neighbours_for(CloudScale{}, points.size());
   return detail::choose_neighbours(points, *detail::kdtree_neighbours(points));
 }
@@ -146,7 +147,7 @@ CloudScale measure_cloud_scale(const std::vector<Vec3>& points, int neighbours) 
 Cloud estimate_normals(const std::vector<Vec3>& points, const Vec3& viewpoint, int k) {
   if (k != kNeighboursFromCloud && k < 3)
     throw std::invalid_argument("estimate_normals: k must be 0 (from the cloud) or >= 3, got " + std::to_string(k));
-  if (points.empty()) return Cloud{points, {}};
+  if (points.empty()) return Cloud{};  // PCL refuses an empty kd-tree
   return detail::pca_normals(points, viewpoint, k, *detail::kdtree_neighbours(points));
 }
 

@@ -102,14 +102,9 @@ TableFit fit_table_plane(const std::vector<Vec3>& world_points, const Perception
   // has 300 000: scoring every one of them was most of perception's time); the plane is then
   // refitted to every point within the threshold.
   constexpr std::size_t kRansacPoints = 20000;
-  std::vector<Vec3> subset;
-  const std::size_t n = world_points.size();
-  if (n > kRansacPoints) {
-    subset.reserve(kRansacPoints);
-    for (std::size_t i = 0; i < kRansacPoints; ++i) subset.push_back(world_points[i * n / kRansacPoints]);
-  }
-  const Vec3 origin = mean_of(n > kRansacPoints ? subset : world_points);
-  const auto cloud = to_pcl(n > kRansacPoints ? subset : world_points, origin);
+  const std::vector<Vec3> subset = evenly_spaced(world_points, kRansacPoints);
+  const Vec3 origin = mean_of(subset);
+  const auto cloud = to_pcl(subset, origin);
   // random = false (the default): PCL seeds its own generator with a constant, so the same points
   // give the same plane on every run (docs/CONVENTIONS.md §5). Never pass random = true.
   pcl::SACSegmentation<pcl::PointXYZ> seg;

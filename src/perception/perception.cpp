@@ -81,7 +81,7 @@ Perception perceive(const Image<float>& depth, const Intrinsics& K, const Pose& 
   }
   const Plane& table = result.table.plane;
 
-  // Object points: from object_min_height above the plane (a few mm, not 1 cm: DESIGN §6).
+  // Object points: from object_min_height above the plane (a few mm, not 1 cm, which would clip every object's bottom).
   std::vector<Vec3> above;
   std::vector<int> above_pixel;
   for (std::size_t i = 0; i < all.size(); ++i) {

@@ -1,4 +1,4 @@
-// symgrasp perception (docs/DESIGN §6): from a depth image of objects standing on a table to one
+// symgrasp perception (the paper §V; docs/CONVENTIONS.md §4): from a depth image of objects standing on a table to one
 // `View` per object. Valid pixels are back-projected into the world frame, the table is found as
 // the dominant plane by RANSAC, the points a few millimetres and more above it are split into
 // objects by Euclidean clustering, and every object's cloud gets normals oriented toward the
@@ -26,7 +26,7 @@ namespace symgrasp::perception {
 
 /// Tunable parameters of `perceive`. All lengths in metres.
 struct PerceptionOptions {
-  /// RANSAC plane inlier threshold for the table (m). Default 0.01: about 1 cm, DESIGN §6; wide
+  /// RANSAC plane inlier threshold for the table (m). Default 0.01: about 1 cm; wide
   /// enough for Kinect axial noise at 1 m (σ ≈ 1.5–3 mm).
   double table_inlier_threshold = 0.01;
   /// RANSAC iteration limit for the table plane. Default 1000 (PCL stops earlier once a model
@@ -218,7 +218,7 @@ struct Perception {
   std::size_t above_table_points = 0;    ///< points within [object_min_height, object_max_height]
 };
 
-/// \brief Objects on a table seen in one depth image (DESIGN §6).
+/// \brief Objects on a table seen in one depth image (the `View`s of docs/CONVENTIONS.md §4).
 ///
 /// Back-projects the valid pixels (`back_project`), fits the table (`fit_table_plane`), keeps the
 /// points whose signed distance above the plane (along its up normal) lies in

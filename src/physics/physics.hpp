@@ -139,7 +139,7 @@ double convex_volume(const ConvexPiece& piece);
 /// triangles (m, the pieces' frame), outward by the hull's centroid.
 std::vector<std::vector<std::array<Vec3, 3>>> hull_faces(const std::vector<ConvexPiece>& pieces);
 
-/// How well a set of pieces stands for a mesh (issue 16's quality test).
+/// How well a set of pieces stands for a mesh (the quality test physics_model applies).
 struct ModelQuality {
   double union_volume = 0.0;   ///< m³, Monte Carlo over the pieces' bounding box
   double mesh_volume = 0.0;    ///< m³ enclosed by the mesh

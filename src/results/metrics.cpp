@@ -10,7 +10,7 @@ namespace symgrasp::results {
 
 const std::vector<MetricInfo>& metric_registry() {
   static const std::vector<MetricInfo> registry = {
-      // Surface metrics (DESIGN §10), completed shape vs ground truth.
+      // Surface metrics (docs/CONVENTIONS.md §11), completed shape vs ground truth.
       {"accuracy_mm", "mm", Better::kLower, false, 0.05,
        "mean distance of completed points to the ground-truth mesh (the paper's metric)"},
       {"accuracy_median_mm", "mm", Better::kLower, false, 0.05, "median of the accuracy distances"},

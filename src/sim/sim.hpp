@@ -1,4 +1,4 @@
-// symgrasp sim: a simulated Kinect v1 looking at household objects on a table (DESIGN §5). The
+// symgrasp sim: a simulated Kinect v1 looking at household objects on a table (docs/CONVENTIONS.md §3). The
 // scene holds meshes at table locations; an Embree ray caster renders depth, normals and object
 // ids; sensor effects (structured-light noise, projector shadow, invalid edges and grazing
 // pixels, holes) turn the render into what the sensor would return. Also the paper's synthetic

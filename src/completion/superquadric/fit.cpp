@@ -150,11 +150,7 @@ void residuals_of(const ResidualFrame& f, const Vec3* points, std::size_t n, dou
     gradient[4] = SG * e1 * dL_de2;
     // ∂r/∂x_local; the centre: x_local = Rᵀ(p − c), so ∂r/∂c = −R g.
     const double g[3] = {2.0 * SG * wv * x[i] / x2[i], 2.0 * SG * wuy * y[i] / y2[i], 2.0 * SG * wz * z[i] / z2[i]};
-    double Rg[3];
-    for (int k = 0; k < 3; ++k) {
-      Rg[k] = R[3 * k] * g[0] + R[3 * k + 1] * g[1] + R[3 * k + 2] * g[2];
-      gradient[5 + k] = -Rg[k];
-    }
+    for (int k = 0; k < 3; ++k) gradient[5 + k] = -(R[3 * k] * g[0] + R[3 * k + 1] * g[1] + R[3 * k + 2] * g[2]);
     // Quaternion: ∂r/∂q̂_k = 2 dᵀ (∂R/∂q̂_k ÷ 2) g, then (I − q̂q̂ᵀ)/|q| for the normalisation.
     const double d[3] = {points[i].x() - f.centre[0], points[i].y() - f.centre[1], points[i].z() - f.centre[2]};
     double ds[4], radial = 0.0;
@@ -483,7 +479,7 @@ SuperquadricFit fit_superquadric(const std::vector<Vec3>& points, const Superqua
       log << " (too few: full cloud instead)";
     }
     if (o.max_points > 0 && pts.size() > o.max_points) {
-      pts = detail::even_subsample(pts, o.max_points);
+      pts = evenly_spaced(pts, o.max_points);
       log << " (" << pts.size() << " kept)";
     }
     // Before the first scale larger than selection_points, only the best start goes on.

@@ -125,14 +125,6 @@ Vec3 project_to_surface_local(const Vec3& q, const Vec3& size, double e1, double
   return q * std::exp(-0.5 * e1 * log_f);
 }
 
-std::vector<Vec3> even_subsample(const std::vector<Vec3>& points, std::size_t count) {
-  if (points.size() <= count) return points;
-  std::vector<Vec3> out;
-  out.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) out.push_back(points[i * points.size() / count]);
-  return out;
-}
-
 std::vector<Vec3> voxel_downsample(const std::vector<Vec3>& points, double voxel) {
   if (!(voxel > 0.0)) return points;
   struct Cell {

@@ -20,9 +20,6 @@ Vec3 project_to_surface_local(const Vec3& q, const Vec3& size, double e1, double
 double superquadric_residual(const double* size, const double* eps, const double* centre, const double* quat,
                              const Vec3& p, double* gradient);
 
-/// `count` of `points` at evenly spaced indices (⌊i·n/count⌋), in order; all of them when n <= count.
-std::vector<Vec3> even_subsample(const std::vector<Vec3>& points, std::size_t count);
-
 /// Hash-grid centroid downsampling: one point per occupied voxel of edge `voxel` (m), the mean of
 /// its points, in the order the voxels are first met in `points`. voxel <= 0 returns a copy.
 std::vector<Vec3> voxel_downsample(const std::vector<Vec3>& points, double voxel);

@@ -1,5 +1,5 @@
 # completion/symmetry: mirror-symmetry plane search (Bohg et al. 2011, as the paper's authors
-# implemented it; DESIGN §7.1). OpenCV only for the mask's distance transform.
+# implemented it; the paper §III-A). OpenCV only for the mask's distance transform.
 symgrasp_module(symmetry
   SOURCES symmetry.cpp
   PUBLIC symgrasp::core

@@ -1,4 +1,4 @@
-// symgrasp completion/symmetry: the mirror-symmetry plane search of pipeline A (DESIGN §7.1, paper
+// symgrasp completion/symmetry: the mirror-symmetry plane search of pipeline A (the paper
 // §III-A), after
 //   J. Bohg, M. Johnson-Roberson, B. León, J. Felip, X. Gratal, N. Bergström, D. Kragic and
 //   A. Morales, "Mind the gap — robotic grasping under incomplete observation", ICRA 2011,
