@@ -1,4 +1,4 @@
-// Linear extrusion (completion/extrusion; paper §III-B last paragraphs, Fig. 6; DESIGN §8): face
+// Linear extrusion (completion/extrusion; paper §III-B last paragraphs, Fig. 6): face
 // normals of a box seen on three faces, the extrusion axis and cross-section of prisms whose caps
 // are barely seen, completion accuracy against the true mesh, determinism, failure reasons.
 // Views: dense area-weighted samples of the object's mesh (object frame: z up, resting on z = 0)

@@ -1,4 +1,4 @@
-// Rotational extrusion (completion/extrusion; paper §III-B, DESIGN §8): the sign of eq. 3 on exact
+// Rotational extrusion (completion/extrusion; paper §III-B): the sign of eq. 3 on exact
 // solids of revolution, axis accuracy on the paper's 30 % cut protocol with Kinect-like noise,
 // completion accuracy, profiles with inner walls, determinism. Ground truth: the household objects'
 // axis is z through the origin of the object frame. Measured numbers are printed.
