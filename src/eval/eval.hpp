@@ -55,14 +55,17 @@ DistanceStats distance_stats(std::vector<double> d);
 Cloud sample_surface(const Mesh& mesh, std::size_t n, RandomStream& rng);
 
 // ---------------------------------------------------------------------------------------------
-// Nearest-distance queries (nearest_distance.cpp, the module's only CGAL translation unit).
+// Nearest-distance queries: to meshes (mesh_distance.cpp, Embree) and to point sets
+// (nearest_distance.cpp, the module's only CGAL translation unit).
 
 /// \brief Unsigned Euclidean distance from query points to a triangle mesh's surface.
 ///
-/// Owns a copy of the mesh's triangles and a CGAL AABB tree over them (with its internal kd-tree
-/// for distance queries), both built in the constructor; queries are const and thread-safe.
-/// Faces of zero area are left out (they add nothing to the surface sample_surface draws from).
-/// Movable, not copyable; a moved-from object may only be destroyed or assigned to.
+/// Owns a copy of the mesh's triangles and an Embree BVH over them, built in the constructor;
+/// Embree's point queries find the candidate faces and each candidate's closest point is computed
+/// in double (Ericson 2005, §5.1.5), so the distance is exact to double rounding. Queries are
+/// const and thread-safe. Faces of zero area are left out (they add nothing to the surface
+/// sample_surface draws from). Movable, not copyable; a moved-from object may only be destroyed
+/// or assigned to.
 class MeshDistance {
  public:
   /// \param mesh triangle mesh, metres; copied, so it may be destroyed after construction.

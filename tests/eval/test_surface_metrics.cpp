@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -98,6 +99,43 @@ TEST(MeshDistance, ParallelDistancesEqualSingleQueriesAndSurviveAMove) {
   const std::vector<double> all = d.distances(points);
   ASSERT_EQ(all.size(), points.size());
   for (std::size_t i = 0; i < points.size(); ++i) ASSERT_EQ(all[i], d.distance(points[i])) << i;
+}
+
+// The BVH culls faces in single precision: the answer must still be the nearest face's exact
+// distance. Brute force over every face, each face's distance found independently (the plane's
+// foot when it lies inside the face, else the nearest of its three edges), on a sphere placed
+// 2 m from the origin (float rounding of coordinates there is about 0.1 µm) with points inside,
+// on and outside it.
+namespace {
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * (b - a))).norm();
+}
+double brute_force_distance(const Mesh& m, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3i& f : m.faces) {
+    const Vec3 &a = m.vertices[f[0]], &b = m.vertices[f[1]], &c = m.vertices[f[2]];
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const Vec3 q = p - n.dot(p - a) * n;  // foot on the face's plane
+    const bool inside = (b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 &&
+                        (a - c).cross(q - c).dot(n) >= 0;
+    best = std::min(best, inside ? (p - q).norm()
+                                 : std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)}));
+  }
+  return best;
+}
+}  // namespace
+
+TEST(MeshDistance, EqualsTheNearestFaceByBruteForceFarFromTheOrigin) {
+  Mesh sphere = make_icosphere(0.05, 3);
+  const Vec3 centre(1.5, -1.2, 0.4);
+  for (Vec3& v : sphere.vertices) v += centre;
+  const MeshDistance d(sphere);
+  RandomStream rng = stream("far");
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 p = centre + (0.02 + 0.06 * rng.uniform()) * rng.unit_vector();
+    EXPECT_NEAR(d.distance(p), brute_force_distance(sphere, p), 1e-12) << i;
+  }
 }
 
 TEST(PointDistance, NearestNeighbourDistancesAreExact) {

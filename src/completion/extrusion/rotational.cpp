@@ -4,6 +4,7 @@
 #include "completion/extrusion/extrusion.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <emmintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -80,15 +81,10 @@ double quantile_of(std::vector<double> v, double q) {
   return v[k];
 }
 
-/// One grid pass: bilinear (soft) binning of the (r, h) points into a grid padded by a ring of
-/// virtual cells (mass landing there is dropped), then Σ_i Σ_{j∈N4(i)} |c_i − c_j| over the real
-/// cells, the ring counting as 0. `shift` offsets the cell centres by that fraction of a cell.
-/// Bilinear (soft) binning of `rh` into the padded grid `buf` with the cells' centres shifted by
-/// `shift` cells; mass that falls on the padding ring is cleared (it left the grid).
-inline void splat(const Vec2& q, const EnergyGrid& g, double shift, double w, int W, int H, double* buf) {
-  // Continuous cell coordinate: cell i's centre at i + 0.5 - shift (+1 for the padding ring).
-  const double gr = q.x() / g.r_cell - 0.5 + shift + 1.0;
-  const double gh = (q.y() - g.h_min) / g.h_cell - 0.5 + shift + 1.0;
+/// Bilinear (soft) binning of mass `w` at continuous cell coordinate (gr, gh) of the padded
+/// W × H grid `buf` (cell i's centre at i + 0.5); mass on the padding ring is cleared later (it
+/// left the grid), mass beyond it dropped here.
+inline void splat(double gr, double gh, double w, int W, int H, double* buf) {
   const double fr = std::floor(gr), fh = std::floor(gh);
   if (!(fr >= 0.0 && fh >= 0.0 && fr < W - 1 && fh < H - 1)) return;
   const int i = static_cast<int>(fr), j = static_cast<int>(fh);
@@ -117,17 +113,21 @@ double contrast(double* buf, int W, int H) {
   return sum;
 }
 
-/// The contrasts of the two staggered grids (shifts 0 and ½ cell), binned in one pass over the points.
-std::pair<double, double> grid_contrasts(const std::vector<Vec2>& rh, const EnergyGrid& g, std::vector<double>& buf) {
+/// The contrasts of the two staggered grids (cell centres shifted by 0 and ½ cell), binned in one
+/// pass over the points' cell coordinates (`cell_coordinates`).
+std::pair<double, double> grid_contrasts(const std::vector<Vec2>& cell, const EnergyGrid& g, std::vector<double>& buf) {
   const int W = g.r_cells + 2, H = g.h_cells + 2;  // padded
   const std::size_t cells = static_cast<std::size_t>(W) * H;
   buf.assign(2 * cells, 0.0);
-  const double w = 1.0 / static_cast<double>(rh.size());
-  for (const Vec2& q : rh) {
-    splat(q, g, 0.0, w, W, H, buf.data());
-    splat(q, g, 0.5, w, W, H, buf.data() + cells);
+  const double w = 1.0 / static_cast<double>(cell.size());
+  double* phase0 = buf.data();
+  double* phase1 = phase0 + cells;
+  for (const Vec2& c : cell) {
+    // +1 for the padding ring; the shifted grid adds ½.
+    splat(c.x() + 1.0, c.y() + 1.0, w, W, H, phase0);
+    splat(c.x() + 0.5 + 1.0, c.y() + 0.5 + 1.0, w, W, H, phase1);
   }
-  return {contrast(buf.data(), W, H), contrast(buf.data() + cells, W, H)};
+  return {contrast(phase0, W, H), contrast(phase1, W, H)};
 }
 
 void to_rh(const std::vector<Vec3>& points, const Line& axis, std::vector<Vec2>& rh) {
@@ -137,6 +137,46 @@ void to_rh(const std::vector<Vec3>& points, const Line& axis, std::vector<Vec2>&
     const Vec3 v = points[k] - axis.point;
     const double h = v.dot(d);
     rh[k] = Vec2(std::sqrt(std::max(0.0, v.squaredNorm() - h * h)), h);
+  }
+}
+
+/// Each point's continuous (r, h) cell coordinate in `g` about `axis` (cell i's centre at
+/// i + 0.5): to_rh and the division by the cell size in one pass, two points at a time in SSE2
+/// lanes. Each lane does to_rh's operations in to_rh's order (Eigen sums a 3-vector's dot product
+/// and squared norm left to right; MAXPD(q, 0) is std::max(0, q)), so the energy is the same to
+/// the last bit as the plain loop's (tested).
+void cell_coordinates(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& g, std::vector<Vec2>& cell) {
+  const std::size_t n = points.size();
+  cell.resize(n);
+  const Vec3 d = axis.direction.normalized();
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Vec2) == 2 * sizeof(double));
+  const double* p = points.data()->data();
+  double* out = cell.data()->data();
+  const __m128d ax = _mm_set1_pd(axis.point.x()), ay = _mm_set1_pd(axis.point.y()), az = _mm_set1_pd(axis.point.z());
+  const __m128d dx = _mm_set1_pd(d.x()), dy = _mm_set1_pd(d.y()), dz = _mm_set1_pd(d.z());
+  const __m128d r_cell = _mm_set1_pd(g.r_cell), h_cell = _mm_set1_pd(g.h_cell), h_min = _mm_set1_pd(g.h_min);
+  const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
+  std::size_t k = 0;
+  for (; k + 2 <= n; k += 2) {
+    // (x0 y0) (z0 x1) (y1 z1) -> (x0 x1) (y0 y1) (z0 z1)
+    const __m128d a = _mm_loadu_pd(p + 3 * k), b = _mm_loadu_pd(p + 3 * k + 2), c = _mm_loadu_pd(p + 3 * k + 4);
+    const __m128d vx = _mm_sub_pd(_mm_shuffle_pd(a, b, 0b10), ax);
+    const __m128d vy = _mm_sub_pd(_mm_shuffle_pd(a, c, 0b01), ay);
+    const __m128d vz = _mm_sub_pd(_mm_shuffle_pd(b, c, 0b10), az);
+    const __m128d h = _mm_add_pd(_mm_add_pd(_mm_mul_pd(vx, dx), _mm_mul_pd(vy, dy)), _mm_mul_pd(vz, dz));
+    const __m128d sq = _mm_add_pd(_mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy)), _mm_mul_pd(vz, vz));
+    const __m128d r = _mm_sqrt_pd(_mm_max_pd(_mm_sub_pd(sq, _mm_mul_pd(h, h)), zero));
+    const __m128d cr = _mm_sub_pd(_mm_div_pd(r, r_cell), half);
+    const __m128d ch = _mm_sub_pd(_mm_div_pd(_mm_sub_pd(h, h_min), h_cell), half);
+    _mm_storeu_pd(out + 2 * k, _mm_unpacklo_pd(cr, ch));
+    _mm_storeu_pd(out + 2 * k + 2, _mm_unpackhi_pd(cr, ch));
+  }
+  for (; k < n; ++k) {
+    const Vec3 v = points[k] - axis.point;
+    const double h = v.dot(d);
+    const double r = std::sqrt(std::max(0.0, v.squaredNorm() - h * h));
+    out[2 * k] = r / g.r_cell - 0.5;
+    out[2 * k + 1] = (h - g.h_min) / g.h_cell - 0.5;
   }
 }
 
@@ -220,14 +260,14 @@ EnergyGrid make_energy_grid(const std::vector<Vec3>& points, const Line& axis, i
 
 double rotational_energy(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid) {
   if (points.empty()) return 0.0;
-  thread_local std::vector<Vec2> rh;
+  thread_local std::vector<Vec2> cell;  // each point's continuous cell coordinate (unshifted grid)
   thread_local std::vector<double> buf;
-  to_rh(points, axis, rh);
+  cell_coordinates(points, axis, grid, cell);
   // Two grids staggered by half a cell in r and h, averaged: with bilinear binning the contrast
   // of one isolated point depends on where it falls in its cell (2·max(t, 1 − t) per direction),
   // which would pull the profile onto cell centres; the average over the two phases is exactly
   // constant, so only the points' concentration counts.
-  const auto [c0, c1] = grid_contrasts(rh, grid, buf);
+  const auto [c0, c1] = grid_contrasts(cell, grid, buf);
   const double sum = 0.5 * (c0 + c1);
   const double M = static_cast<double>(grid.r_cells) * grid.h_cells, N = 4.0;
   // Minimize −E: the true axis maximizes the contrast (see the header).

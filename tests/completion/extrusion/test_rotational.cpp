@@ -104,6 +104,58 @@ CutCloud cut_cloud(const Mesh& mesh, bool holes, RandomStream& rng, int normal_n
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+// The fast energy is eq. 3 as written, to the last bit: the definition below (the points' (r, h)
+// with Eigen, bilinear mass into two padded grids staggered by half a cell, the ring dropped, the
+// four-neighbour contrast of every inner cell in row-major order) gives the same double for an
+// odd number of points (the vector loop's tail) at axes tilted and moved off the grid's own.
+namespace {
+double plain_rotational_energy(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& g) {
+  const int W = g.r_cells + 2, H = g.h_cells + 2;
+  const Vec3 d = axis.direction.normalized();
+  const double w = 1.0 / static_cast<double>(points.size());
+  double contrast_sum[2] = {0.0, 0.0};
+  for (int phase = 0; phase < 2; ++phase) {
+    const double shift = 0.5 * phase;
+    std::vector<double> c(static_cast<std::size_t>(W) * H, 0.0);
+    for (const Vec3& p : points) {
+      const Vec3 v = p - axis.point;
+      const double h = v.dot(d), r = std::sqrt(std::max(0.0, v.squaredNorm() - h * h));
+      const double gr = r / g.r_cell - 0.5 + shift + 1.0, gh = (h - g.h_min) / g.h_cell - 0.5 + shift + 1.0;
+      const double fr = std::floor(gr), fh = std::floor(gh);
+      if (!(fr >= 0.0 && fh >= 0.0 && fr < W - 1 && fh < H - 1)) continue;
+      const std::size_t i = static_cast<std::size_t>(fr), j = static_cast<std::size_t>(fh);
+      const double tr = gr - fr, th = gh - fh;
+      c[j * W + i] += w * (1 - tr) * (1 - th);
+      c[j * W + i + 1] += w * tr * (1 - th);
+      c[(j + 1) * W + i] += w * (1 - tr) * th;
+      c[(j + 1) * W + i + 1] += w * tr * th;
+    }
+    auto at = [&](int x, int y) { return (x == 0 || y == 0 || x == W - 1 || y == H - 1) ? 0.0 : c[y * W + x]; };
+    for (int y = 1; y < H - 1; ++y)
+      for (int x = 1; x < W - 1; ++x) {
+        const double v = at(x, y);
+        contrast_sum[phase] += std::abs(v - at(x - 1, y)) + std::abs(v - at(x + 1, y)) + std::abs(v - at(x, y - 1)) +
+                               std::abs(v - at(x, y + 1));
+      }
+  }
+  return -(0.5 * (contrast_sum[0] + contrast_sum[1])) / (static_cast<double>(g.r_cells) * g.h_cells * 4.0);
+}
+}  // namespace
+
+TEST(RotationalEnergy, IsTheDefinitionToTheLastBit) {
+  const Mesh mesh = io::build_procedural_mesh(household("jam_jar"));
+  RandomStream rng = stream("jam_jar", 0, "bitwise");
+  const Cloud all = eval::sample_surface(mesh, 3001, rng);
+  const double H = height_of(mesh);
+  const Line start{Vec3(0.001, 0, H / 2), Vec3(std::sin(kDeg), 0, std::cos(kDeg))};
+  const EnergyGrid grid = make_energy_grid(all.points, start, RotationalOptions{}.grid_cells);
+  for (int k = 0; k < 6; ++k) {
+    const Line axis{Vec3(0.002 * k - 0.005, 0.001 * k, H / 2), (Vec3::UnitZ() + 0.03 * (k - 3) * Vec3::UnitX()).normalized()};
+    EXPECT_EQ(rotational_energy(all.points, axis, grid), plain_rotational_energy(all.points, axis, grid)) << "axis " << k;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // The sign of eq. 3: on exact samples of solids of revolution, the TRUE axis gives the lowest
 // −E (highest contrast) against axes tilted by 0.5° or moved by 1 mm. The grid is fixed from an
 // axis 1° and 1 mm off, as fit_rotational fixes it from its (imperfect) initial axis.
