@@ -22,7 +22,7 @@ find_package(CGAL REQUIRED)
 include(CGAL_Eigen3_support)
 
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features filters sample_consensus segmentation)
-# Pitfall 1: pcl_2d and pcl_features carry VTK (and through it Qt, system GL, static FLANN) in their
+# docs/BUILDING.md, pitfall 1: pcl_2d and pcl_features carry VTK (and through it Qt, system GL, static FLANN) in their
 # interface. Nothing here needs VTK, so strip those entries.
 foreach(pcl_target pcl_2d pcl_features)
   if(TARGET ${pcl_target})

@@ -18,3 +18,6 @@ foreach(module core io eval perception sim completion results arm grasp physics 
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The documents the repository cites, and the paper-to-code map (docs/PAPER.md).
+add_subdirectory(docs)

@@ -1,4 +1,4 @@
-// Grasp planning speed (issue 6 goals: all grasps of one object ≤ 1 s; one IK solve ≤ 20 µs, see
+// Grasp planning speed (goals: all grasps of one object ≤ 1 s; one IK solve ≤ 20 µs, see
 // bench_arm): a soda-can-sized cylinder at C3 with its rotational family, IK-filtered for the
 // LWA3; the eq. 4 search from a fixed feasible start; one simulated execution.
 #include <benchmark/benchmark.h>

@@ -156,7 +156,7 @@ double polygon_area(const std::vector<Vec2>& polygon);
 double polygon_perimeter(const std::vector<Vec2>& polygon);
 
 // ---------------------------------------------------------------------------------------------
-// Images and the View: what the sensor hands to completion (docs/CONVENTIONS.md §View).
+// Images and the View: what the sensor hands to completion (docs/CONVENTIONS.md §4).
 
 /// Row-major image, (u, v) = (column, row) with v growing downward (OpenCV convention).
 template <typename T>

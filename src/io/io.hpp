@@ -63,7 +63,7 @@ struct MeshFileCheck {
 /// True for the formats check_mesh_file parses: .ply, .obj, .stl, .off (any case).
 bool mesh_format_is_checked(const std::string& extension);
 
-/// Structural pre-check of a mesh file's bytes before assimp sees them (CONVENTIONS §6): Debian's
+/// Structural pre-check of a mesh file's bytes before assimp sees them (docs/CONVENTIONS.md §6): Debian's
 /// assimp 5.2.5 crashes, aborts or loops forever on malformed PLY files and silently clamps bad
 /// OBJ/OFF indices. PLY (ascii and binary, either byte order), OBJ, STL (ascii and binary) and OFF
 /// are parsed completely: header, every count against the bytes present, every number, every
@@ -161,7 +161,7 @@ void write_obj(const Mesh& mesh, const fs::path& path);
 /// an empty cloud, and on clouds that cannot be a view of a surface: all points coinciding, all
 /// on one line, or spanning more than kMaxCloudExtent (a file in millimetres). Warnings (logged,
 /// and appended to `warnings` when given): coplanar points, duplicate points.
-/// The units of a cloud file. One rule for meshes and clouds (CONVENTIONS §6): a given unit is
+/// The units of a cloud file. One rule for meshes and clouds (docs/CONVENTIONS.md §6): a given unit is
 /// used as it is; `automatic` reads the distance from the sensor to the cloud's centroid in file
 /// units and takes the unit (m, cm, mm) that puts it in a depth sensor's range, 0.5-4 m (a
 /// camera-frame cloud: the viewpoint is the origin), with a warning naming the guess when no unit

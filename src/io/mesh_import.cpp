@@ -244,7 +244,7 @@ Mesh import_mesh(const fs::path& path) {
     throw InputError(name + ": unsupported mesh format '" + ext +
                      "' (expected one assimp reads: .obj .stl .ply .dae .gltf .glb .off ...)");
   // Untrusted bytes never reach assimp unchecked where its readers are known to crash or hang:
-  // the pre-check parses the whole file, and assimp reads those same bytes (CONVENTIONS §6).
+  // the pre-check parses the whole file, and assimp reads those same bytes (docs/CONVENTIONS.md §6).
   const auto size = fs::file_size(path, ec);
   if (!ec && size > import_limits().max_file_bytes)
     throw InputError(fmt::format("{}: {} bytes is more than the {} a mesh file may have (SYMGRASP_MAX_FILE_BYTES)", name,

@@ -30,7 +30,7 @@ struct KinectCamera {
   Vec3 projector_position() const { return world_T_camera * Vec3(baseline, 0.0, 0.0); }
 };
 
-/// The table: a slab whose top is z = 0 (CONVENTIONS §3), metres, world frame.
+/// The table: a slab whose top is z = 0 (docs/CONVENTIONS.md §3), metres, world frame.
 struct Table {
   double x_min = -0.05, x_max = 0.75;  ///< near (robot) edge to far edge
   double y_min = -0.50, y_max = 0.50;

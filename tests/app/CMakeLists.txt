@@ -13,7 +13,7 @@ foreach(config ${ci_configs})
   set_tests_properties(regression.${name} PROPERTIES TIMEOUT 900)
 endforeach()
 
-# The HTML page of a CI run in headless Chromium (issue 7): no console errors, every image loads,
+# The HTML page of a CI run in headless Chromium: no console errors, every image loads,
 # tables present. Runs after regression.ci-table2 has written its page; skipped (77) without Chromium.
 if(TEST regression.ci-table2)
   add_test(NAME report.ci-table2-page

@@ -1,4 +1,4 @@
-# The bad-input corpus (issue 8): files a user may hand symgrasp by mistake or malice, each with
+# The bad-input corpus: files a user may hand symgrasp by mistake or malice, each with
 # the outcome the harness must show. test_bad_inputs runs every case through the bench CLI (and
 # meshes and clouds through the io API as well) and checks it against this file; docs/CONVENTIONS.md
 # §6 and §9 say why each outcome is the right one.
@@ -42,7 +42,7 @@ cases:
      message: "1 non-manifold edges", assimp: accepts, faces: 13}
   - {name: mesh_inverted_normals, kind: mesh, file: meshes/inverted_normals.obj, expect: warning,
      message: "faces pointed inward", assimp: accepts, faces: 12, volume_ml: 24, extent_mm: 40,
-     note: "a closed box wound inside out; before issue 8 it loaded silently with volume -24 ml"}
+     note: "a closed box wound inside out; before the orientation check it loaded silently with volume -24 ml"}
   - {name: mesh_millimetres_without_unit_hint, kind: mesh, file: meshes/millimetres.obj, units: auto, expect: warning,
      message: "read the mesh as millimetres", assimp: accepts, volume_ml: 24, extent_mm: 40}
   - {name: mesh_two_million_faces, kind: mesh, generate: torus_2m_faces, file: torus_2m.ply, expect: warning,
@@ -98,10 +98,10 @@ cases:
      message: "assimp could not read the mesh", assimp: error,
      note: "an extension assimp claims, content it cannot read: not pre-checked, assimp's error is passed on"}
   - {name: mesh_broken_gltf, kind: mesh, file: meshes/broken.gltf, expect: exit2, message: "not valid glTF JSON",
-     assimp: error, note: "refused by the glTF pre-check since issue 14 (assimp's own error before)"}
+     assimp: error, note: "refused by the glTF pre-check (assimp's own error before the pre-check existed)"}
   - {name: mesh_directory, kind: mesh, generate: directory, file: cup.obj, expect: exit2, message: "not a regular file"}
   # Formats without our pre-check run in the isolated importer (symgrasp-import): what kills
-  # assimp there is a refusal naming the file (issue 14).
+  # assimp there is a refusal naming the file.
   - {name: mesh_directx_normal_index, kind: mesh, file: meshes/directx_normal_index.x, expect: exit2,
      message: "the importer crashed", assimp: crash, note: "a normal index of 10^8: SIGSEGV in assimp 5.2.5"}
   - {name: mesh_nff_negative_count, kind: mesh, file: meshes/nff_negative_count.nff, expect: exit2,
@@ -115,7 +115,7 @@ cases:
      message: "do not fit the array's 9 values",
      note: "an accessor stride of 65536 over 9 values: assimp reads past the array (SIGSEGV or garbage, by heap layout); the pre-check refuses it"}
   - {name: mesh_gltf_buffer_outside_folder, kind: mesh, file: meshes/escape/escape.gltf, expect: exit2,
-     message: "outside the mesh's folder", note: "a buffer uri climbing out of the mesh's folder: loaded before issue 14"}
+     message: "outside the mesh's folder", note: "a buffer uri climbing out of the mesh's folder: loaded before the importer was confined to that folder"}
 
   # ------------------------------------------------------------------------------------------
   # Configs, run as `bench run --config FILE --out DIR`.
@@ -144,9 +144,9 @@ cases:
      message: "tab_indentation.yaml:4:18: YAML syntax error"}
   - {name: config_duplicate_key, kind: config, file: configs/duplicate_key.yaml, expect: exit2, key: seed,
      message: "appears twice in one mapping (first at line 4)",
-     note: "before issue 8 the second value was dropped silently (exit 0)"}
+     note: "before the reader refused duplicate keys the second value was dropped silently (exit 0)"}
   - {name: config_second_document, kind: config, file: configs/second_document.yaml, expect: exit2,
-     message: "a second YAML document", note: "before issue 8 the second document was ignored silently"}
+     message: "a second YAML document", note: "before the reader refused it the second document was ignored silently"}
   - {name: config_top_level_list, kind: config, file: configs/top_level_list.yaml, expect: exit2,
      message: "the top level must be a mapping"}
   - {name: config_complex_key, kind: config, file: configs/complex_key.yaml, expect: exit2,
@@ -170,16 +170,16 @@ cases:
   - {name: cloud_empty, kind: cloud, file: clouds/empty.xyz, expect: exit2, message: "the cloud has no points"}
   - {name: cloud_fewer_than_20_points, kind: cloud, file: clouds/few_points.xyz, expect: no_completion,
      message: "12 points are too few",
-     note: "a cloud the method cannot complete: exit 4 (issue 13; exit 2 before)"}
+     note: "a cloud the method cannot complete: exit 4 (exit 2 before exit 4 meant no completion)"}
   - {name: cloud_collinear, kind: cloud, file: clouds/collinear.xyz, expect: exit2, message: "lie on one line",
-     note: "before issue 8: exit 0 with a 0.47 m needle-shaped superquadric"}
+     note: "before the cloud checks: exit 0 with a 0.47 m needle-shaped superquadric"}
   - {name: cloud_coincident, kind: cloud, file: clouds/coincident.xyz, expect: exit2, message: "all 40 points coincide",
-     note: "before issue 8: exit 1 (internal error) from the superquadric fit"}
+     note: "before the cloud checks: exit 1 (internal error) from the superquadric fit"}
   - {name: cloud_coplanar, kind: cloud, file: clouds/coplanar.xyz, expect: warning, message: "lie in one plane"}
   - {name: cloud_duplicates, kind: cloud, file: clouds/duplicates.xyz, expect: warning,
      message: "40 of the 160 points repeat an earlier point"}
   - {name: cloud_millimetres, kind: cloud, file: clouds/millimetres.xyz, expect: exit2, message: "in millimetres",
-     note: "before issue 8: a superquadric 1000 times too large, exit 0"}
+     note: "before the unit check: a superquadric 1000 times too large, exit 0"}
   - {name: cloud_nan, kind: cloud, file: clouds/nan.xyz, expect: exit2, message: "nan.xyz:4: point coordinates include NaN"}
   - {name: cloud_inf, kind: cloud, file: clouds/inf.xyz, expect: exit2, message: "inf.xyz:3: point coordinates include NaN or Inf"}
   - {name: cloud_wrong_columns, kind: cloud, file: clouds/wrong_columns.xyz, expect: exit2,
@@ -193,17 +193,17 @@ cases:
      message: "truncated: 120 vertices"}
   - {name: cloud_ply_huge_count, kind: cloud, generate: cloud_ply_huge_count, file: huge.ply, expect: exit2,
      message: "truncated: 4611686018427387904 vertices",
-     note: "before issue 8: count x stride overflowed, heap-buffer-overflow read"}
+     note: "before the PLY reader checked counts: count x stride overflowed, heap-buffer-overflow read"}
   - {name: cloud_pcd_huge_points, kind: cloud, generate: cloud_pcd_huge_points, file: huge.pcd, expect: exit2,
-     message: "truncated binary PCD data", note: "before issue 8: heap-buffer-overflow read"}
+     message: "truncated binary PCD data", note: "before the PCD reader checked counts: heap-buffer-overflow read"}
   - {name: cloud_pcd_size_not_a_number, kind: cloud, file: clouds/pcd_size_not_a_number.pcd, expect: exit2,
-     message: "SIZE value 'four' is not a count", note: "before issue 8: std::invalid_argument, exit 1"}
+     message: "SIZE value 'four' is not a count", note: "before the PCD reader checked its header: std::invalid_argument, exit 1"}
   - {name: cloud_pcd_huge_count, kind: cloud, file: clouds/pcd_huge_count.pcd, expect: exit2,
-     message: "COUNT 4000000000", note: "before issue 8: four billion column names, a hang"}
+     message: "COUNT 4000000000", note: "before the PCD reader bounded COUNT: four billion column names, a hang"}
   - {name: cloud_pcd_unsupported_size, kind: cloud, generate: cloud_pcd_uint64, file: u64.pcd, expect: exit2,
-     message: "TYPE U SIZE 8", note: "before issue 8: read as 4-byte integers, wrong points and no error"}
+     message: "TYPE U SIZE 8", note: "before the PCD reader checked TYPE and SIZE: read as 4-byte integers, wrong points and no error"}
   - {name: cloud_pcd_ascii_garbage, kind: cloud, file: clouds/pcd_ascii_garbage.pcd, expect: exit2,
-     message: "point 6: 'abc' is not a number", note: "before issue 8: read as 0 without a word"}
+     message: "point 6: 'abc' is not a number", note: "before the PCD reader checked every number: read as 0 without a word"}
   - {name: cloud_unsupported_format, kind: cloud, file: clouds/unsupported.obj, expect: exit2,
      message: "unsupported cloud format '.obj'"}
   - {name: cloud_directory, kind: cloud, generate: directory, file: view.ply, expect: exit2, message: "view.ply"}

@@ -168,7 +168,7 @@ TEST(BackProject, RenderedPointsReturnToTheirWorldPoints) {
   const Cloud cloud = back_project(f.clean.depth, f.scene.K, f.scene.world_T_camera, 0.5, 4.0, &pixel);
   ASSERT_EQ(pixel.size(), cloud.size());
   EXPECT_FALSE(cloud.has_normals());
-  // Every rendered hit is within the Kinect's 0.5–4 m (CONVENTIONS §3: every cell is), so every
+  // Every rendered hit is within the Kinect's 0.5–4 m (docs/CONVENTIONS.md §3: every cell is), so every
   // hit pixel comes back, and only those.
   std::size_t hits = 0;
   for (int id : f.clean.id.pixels) hits += id != kNone;
@@ -390,7 +390,7 @@ TEST(Perceive, NormalsPointOutwardAndTowardTheCamera) {
 }
 
 TEST(EstimateNormals, UsesTheGivenViewpointNotTheOrigin) {
-  // Pitfall 11: PCL's default viewpoint is (0, 0, 0), below the box top (z = 0.1): oriented
+  // docs/BUILDING.md, pitfall 11: PCL's default viewpoint is (0, 0, 0), below the box top (z = 0.1): oriented
   // toward it the top face's normals would point down. With the camera they point up.
   const Fixture& f = fixture();
   ASSERT_EQ(f.seen.objects.size(), 2u);

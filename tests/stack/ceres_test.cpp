@@ -1,5 +1,5 @@
 // Ceres 2.1: the curve-fitting example of Ceres' tutorial, y = exp(m x + c), with automatic
-// differentiation, single-threaded. Pitfall 7: Ceres logs through glog. Measured here: after
+// differentiation, single-threaded. docs/BUILDING.md, pitfall 7: Ceres logs through glog. Measured here: after
 // InitGoogleLogging without logtostderr, the first message (e.g. Ceres' LOG(ERROR) on invalid
 // options) creates log files in $TMPDIR or /tmp; Solver::Options::logging_type = SILENT does not
 // change that (it only silences the per-iteration progress), and without InitGoogleLogging glog
@@ -88,7 +88,7 @@ TEST(Ceres, RecoversExponentialCurveSingleThreaded) {
 TEST(Ceres, GlogWritesNoLogFiles) {
   init_glog_once();
   const std::set<std::string> files_before = glog_files();
-  // Any message would open the file sinks if logtostderr were off (pitfall 7).
+  // Any message would open the file sinks if logtostderr were off (docs/BUILDING.md, pitfall 7).
   LOG(INFO) << "test_stack: glog writes to stderr only";
   google::FlushLogFiles(google::GLOG_INFO);
   EXPECT_EQ(glog_files(), files_before) << "glog wrote log files (docs/BUILDING.md, pitfall 7)";

@@ -21,7 +21,7 @@ TEST(OsMesa, ClearsOffscreenBufferToRed) {
   ASSERT_TRUE(OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, kWidth, kHeight));
 
   const GLubyte* version = glGetString(GL_VERSION);
-  ASSERT_NE(version, nullptr) << "GL calls do not reach OSMesa (pitfall 4)";
+  ASSERT_NE(version, nullptr) << "GL calls do not reach OSMesa (docs/BUILDING.md, pitfall 4)";
   const GLubyte* renderer = glGetString(GL_RENDERER);
   ASSERT_NE(renderer, nullptr);
   std::cout << "[ osmesa   ] GL_VERSION " << reinterpret_cast<const char*>(version)

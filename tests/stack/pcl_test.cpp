@@ -1,7 +1,8 @@
 // PCL 1.13: RANSAC plane segmentation and normal estimation oriented toward the camera. The only
 // translation unit of test_stack with PCL headers (≈ 11 s to compile, docs/BUILDING.md, "Build cost").
-// Guards pitfall 2 (no -march=native / AVX: PCL crashes in RANSAC and cloud destructors when its
-// headers see __AVX__) and pitfall 11 (normals orient toward sensor_origin_, default (0,0,0)).
+// Guards docs/BUILDING.md, pitfall 2 (no -march=native / AVX: PCL crashes in RANSAC and cloud
+// destructors when its headers see __AVX__) and pitfall 11 (normals orient toward
+// sensor_origin_, default (0,0,0)).
 #include "core/core.hpp"
 
 #include <pcl/ModelCoefficients.h>
@@ -141,7 +142,8 @@ TEST(PclNormals, PointTowardTheViewpoint) {
 
 TEST(PclNormals, DefaultViewpointIsTheOriginPitfall11) {
   // Without setViewPoint, PCL orients toward sensor_origin_ = (0,0,0): here the sphere's centre,
-  // so the normals the camera sees point inward, away from it. This is what pitfall 11 is about.
+  // so the normals the camera sees point inward, away from it. This is what docs/BUILDING.md,
+  // pitfall 11 is about.
   const auto cloud = sphere_cloud();
   const Eigen::Vector3f camera(0.5f, 0.0f, 0.3f);
   const auto normals = estimate_normals(cloud, nullptr);
