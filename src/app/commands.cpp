@@ -49,7 +49,7 @@ int list_command(const std::string& what, const std::optional<fs::path>& meshes)
     if (all || what == "locations") {
       std::cout << "Locations (world frame, metres; yaw in degrees):\n";
       for (const auto& l : table_locations())
-        std::cout << fmt::format("  {:<3} x {:.2f}  y {:+.2f}  yaw {:>5.1f}\n", l.name, l.xy.x(), l.xy.y(), l.yaw * 180 / M_PI);
+        std::cout << fmt::format("  {:<3} x {:.2f}  y {:+.2f}  yaw {:>5.1f}\n", l.name, l.xy.x(), l.xy.y(), l.yaw * 180 / kPi);
     }
     if (all || what == "metrics") {
       std::cout << "Metrics (name, unit, better, default tolerance):\n";

@@ -202,7 +202,7 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   r.set("completed_points", choice.completed.size());
   if (o.true_axis) {
     const double cos_angle = std::min(1.0, std::abs(axis.direction.normalized().dot(o.true_axis->direction)));
-    r.set("axis_angle_deg", std::acos(cos_angle) * 180 / M_PI);
+    r.set("axis_angle_deg", std::acos(cos_angle) * 180 / kPi);
     const Vec3 mid = o.true_axis->point + o.mid_height * o.true_axis->direction;
     if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
   }

@@ -147,7 +147,7 @@ TrialRecord kinect_trial(ExperimentContext& ctx, const SimulateSettings& s, cons
   r.set("object_pixels", object_pixels);
   r.set("object_points", view ? view->cloud.size() : 0);
   r.set("clusters", seen.objects.size());
-  r.set("table_angle_deg", std::acos(std::clamp(seen.table.plane.normal.z(), -1.0, 1.0)) * 180 / M_PI);
+  r.set("table_angle_deg", std::acos(std::clamp(seen.table.plane.normal.z(), -1.0, 1.0)) * 180 / kPi);
   r.set("table_offset_mm", std::abs(seen.table.plane.offset) * 1e3);
   r.set("noise_std_mm", n ? std::sqrt(sum2 / double(n)) * 1e3 : std::nan(""));
   r.set("noise_model_mm", n ? std::sqrt(model2 / double(n)) * 1e3 : std::nan(""));

@@ -379,7 +379,7 @@ std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
       "from a random feasible grasp). Grasps: grasps after collision, aperture and IK filtering, planned once per "
       "scene. The paper: 3 trials per object and location on the real robot. Seed {}.\n\n",
       ctx.name(), s.executions, 1e3 * s.execution.sigma_translation * scale,
-      s.execution.sigma_rotation * scale * 180 / M_PI, ctx.seed());
+      s.execution.sigma_rotation * scale * 180 / kPi, ctx.seed());
   md += results::markdown_table(header, rows);
   ctx.add_table("Table II", "Success with 95 % Wilson intervals and grasp counts, the paper's beside ours (table2.md).",
                 header, rows);
@@ -450,7 +450,7 @@ std::string markdown(ExperimentContext& ctx, const Table2Settings& s) {
     std::vector<std::vector<std::string>> sweep;
     for (double k : s.sigma_scales) {
       std::vector<std::string> row{format_number(1e3 * s.execution.sigma_translation * k, 1),
-                                   format_number(s.execution.sigma_rotation * k * 180 / M_PI, 1)};
+                                   format_number(s.execution.sigma_rotation * k * 180 / kPi, 1)};
       for (const auto& method : s.methods)
         for (const auto& judge : s.judges) {
           int n = 0, ok = 0;
@@ -517,7 +517,7 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
   s.planner.check.max_moment_arm = g.number("max_moment_arm", s.planner.check.max_moment_arm,
       "reject grasps whose contact axis passes farther than this from the completion's centre of mass, m "
       "(negative: no check)", -1.0, 1.0);
-  s.planner.delta_phi = g.number("delta_phi_deg", 5.0, "family step about a rotational axis, deg", 0.1, 90.0) * M_PI / 180;
+  s.planner.delta_phi = g.number("delta_phi_deg", 5.0, "family step about a rotational axis, deg", 0.1, 90.0) * kPi / 180;
   s.planner.delta_alpha = g.number("delta_alpha", s.planner.delta_alpha, "family step along an axis, m", 1e-4, 0.5);
   s.planner.sites = int(g.integer("sites", s.planner.sites, "approach sites in the seed slice of the shape "
                                   "(one δφ sector, the δα slab and the caps; all of a superquadric)", 1, 1000000));
@@ -527,14 +527,14 @@ std::function<void(ExperimentContext&)> prepare_table2(const io::ConfigSection& 
   if (s.planner.depths.empty()) g.fail("depths", "expected at least one depth");
   s.search.delta_phi = s.planner.delta_phi;
   s.search.delta_alpha = s.planner.delta_alpha;
-  s.search.delta_psi = g.number("delta_psi_deg", 5.0, "eq. 4 step of the arm angle, deg", 0.1, 90.0) * M_PI / 180;
+  s.search.delta_psi = g.number("delta_psi_deg", 5.0, "eq. 4 step of the arm angle, deg", 0.1, 90.0) * kPi / 180;
   s.execution.friction = s.planner.check.friction;
   s.execution.approach_sweep = s.planner.check.approach_sweep;
 
   const io::ConfigSection x = config.section("execution", "simulated execution on the ground truth");
   s.execution.sigma_translation = x.number("sigma_translation", s.execution.sigma_translation,
                                            "calibration error, per axis, m", 0.0, 1.0);
-  s.execution.sigma_rotation = x.number("sigma_rotation_deg", 2.0, "calibration error about a random axis, deg", 0.0, 90.0) * M_PI / 180;
+  s.execution.sigma_rotation = x.number("sigma_rotation_deg", 2.0, "calibration error about a random axis, deg", 0.0, 90.0) * kPi / 180;
   s.execution.max_moment_arm = x.number("max_moment_arm", s.execution.max_moment_arm,
                                         "gravity's lever about the contact axis before the object pivots out, m", 0.0, 1.0);
   // The physics judge's parameters are fixed from physical values and the known-answer tests

@@ -184,7 +184,7 @@ std::vector<ClutterSpec> read_clutter(const io::ConfigSection& config) {
     } catch (const InputError& e) {
       item.fail("location", e.what());
     }
-    c.location.yaw = item.number("yaw_deg", 0.0, "yaw about +z, deg", -360.0, 360.0) * M_PI / 180.0;
+    c.location.yaw = item.number("yaw_deg", 0.0, "yaw about +z, deg", -360.0, 360.0) * kPi / 180.0;
     out.push_back(c);
   }
   return out;

@@ -34,9 +34,8 @@
 
 namespace symgrasp::arm {
 
-inline constexpr double kPi = 3.14159265358979323846;
-/// Radians of `degrees`.
-constexpr double radians(double degrees) { return degrees * (kPi / 180.0); }
+using symgrasp::kPi;      // core/math.hpp
+using symgrasp::radians;  // core/math.hpp
 
 using Joints = Eigen::Matrix<double, 7, 1>;   ///< q1..q7, radians
 /// Geometric Jacobian at the tool point, base frame: rows 0-2 linear velocity (m/rad), rows 3-5

@@ -7,7 +7,7 @@
 namespace symgrasp {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kPi / 180.0;
 
 std::vector<TableLocation> make_locations() {
   std::vector<TableLocation> all;

@@ -169,7 +169,7 @@ double min_horizontal_width(const Mesh& mesh, int directions) {
   if (mesh.vertices.empty()) return 0.0;
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < directions; ++i) {
-    const double a = M_PI * i / directions;
+    const double a = kPi * i / directions;
     const double c = std::cos(a), s = std::sin(a);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const Vec3& v : mesh.vertices) {

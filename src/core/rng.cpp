@@ -103,7 +103,7 @@ double RandomStream::gaussian() {
   const double u1 = 1.0 - uniform();
   const double u2 = uniform();
   const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * M_PI * u2;
+  const double a = 2.0 * kPi * u2;
   spare_gaussian_ = r * std::sin(a);
   return r * std::cos(a);
 }
@@ -122,7 +122,7 @@ RandomStream RandomStream::substream(std::uint64_t index) const {
 
 Vec3 RandomStream::unit_vector() {
   const double z = uniform(-1.0, 1.0);
-  const double a = uniform(0.0, 2.0 * M_PI);
+  const double a = uniform(0.0, 2.0 * kPi);
   const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
   return {s * std::cos(a), s * std::sin(a), z};
 }

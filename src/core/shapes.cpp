@@ -68,7 +68,7 @@ double revolved_profile_volume(const std::vector<Vec2>& p) {
     const Vec2& b = p[(i + 1) % p.size()];
     v += (b.y() - a.y()) * (a.x() * a.x() + a.x() * b.x() + b.x() * b.x()) / 6.0;
   }
-  return 2.0 * M_PI * v;
+  return 2.0 * kPi * v;
 }
 
 double revolved_profile_area(const std::vector<Vec2>& p) {
@@ -76,7 +76,7 @@ double revolved_profile_area(const std::vector<Vec2>& p) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec2& a = p[i];
     const Vec2& b = p[(i + 1) % p.size()];
-    area += M_PI * (a.x() + b.x()) * (b - a).norm();
+    area += kPi * (a.x() + b.x()) * (b - a).norm();
   }
   return area;
 }
@@ -129,7 +129,7 @@ Mesh make_revolved_profile(const std::vector<Vec2>& profile, int segments) {
       continue;
     }
     for (int j = 0; j < segments; ++j) {
-      const double a = 2.0 * M_PI * j / segments;
+      const double a = 2.0 * kPi * j / segments;
       ring[i].push_back(int(m.vertices.size()));
       m.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
     }

@@ -8,7 +8,7 @@
 namespace symgrasp::grasp {
 
 namespace {
-double wrap_angle(double a) { return std::remainder(a, 2.0 * M_PI); }
+double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
 }  // namespace
 
 SearchResult optimize_manipulability(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,

@@ -116,7 +116,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
   const bool linear = family.kind == GraspFamily::Kind::linear;
   const AxisFrame frame(family.axis);
   const double alpha_mid = 0.5 * (family.alpha_min + family.alpha_max);
-  const double cap_cos = std::cos(30.0 * M_PI / 180.0);
+  const double cap_cos = std::cos(30.0 * kPi / 180.0);
 
   // 1. Approach sites: the seed slice of the shape (all of it without a family).
   const auto in_slice = [&](const Site& site) {
@@ -146,7 +146,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
   };
   // Approaches: the inward normal, and straight down a family's axis at upward-facing sites (a
   // bevelled rim or a rounded shoulder is gripped from above, not along its tilted normal).
-  const double down_cos = std::cos(60.0 * M_PI / 180.0);
+  const double down_cos = std::cos(60.0 * kPi / 180.0);
   for (const Site& s : slice) {
     std::vector<Vec3> approaches{-s.normal};
     if ((rotational || linear) && s.normal.dot(frame.u) > down_cos && s.normal.dot(frame.u) < 0.999)
@@ -170,7 +170,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
           break;
         }
       for (int k = 0; k < o.closing_directions; ++k) {
-        const double angle = M_PI * k / o.closing_directions;
+        const double angle = kPi * k / o.closing_directions;
         for (double depth : depths) {
           Grasp g;
           g.approach = a;
@@ -214,7 +214,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
   if (!rotational && !linear) {
     plan.grasps = plan.seeds;
   } else {
-    const int around = int(std::lround(2.0 * M_PI / o.delta_phi));
+    const int around = int(std::lround(2.0 * kPi / o.delta_phi));
     for (const Grasp& seed : plan.seeds) {
       std::vector<std::pair<double, double>> members;  // (φ, α)
       if (rotational) {

@@ -6,7 +6,7 @@
 namespace symgrasp::grasp {
 
 namespace {
-constexpr double kPsiStep = 5.0 * M_PI / 180.0;  // the eq. 4 search's lattice (SearchOptions::delta_psi)
+constexpr double kPsiStep = 5.0 * kPi / 180.0;  // the eq. 4 search's lattice (SearchOptions::delta_psi)
 }
 
 std::array<Pose, 2> ArmReach::base_T_tcp(const Grasp& grasp) const {
@@ -14,7 +14,7 @@ std::array<Pose, 2> ArmReach::base_T_tcp(const Grasp& grasp) const {
   const Pose planned = base_T_world * grasp.world_T_tcp();
   // The jaws are symmetric: turning the gripper 180° about its approach is the same grasp.
   Pose turned = planned;
-  turned.linear() = planned.linear() * Eigen::AngleAxisd(M_PI, Vec3::UnitZ()).toRotationMatrix();
+  turned.linear() = planned.linear() * Eigen::AngleAxisd(kPi, Vec3::UnitZ()).toRotationMatrix();
   return {planned, turned};
 }
 

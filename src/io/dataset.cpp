@@ -35,13 +35,13 @@ const std::vector<std::string> kCategories{"rotational", "linear", "irregular", 
 
 // Oblate or prolate spheroid with equatorial radius a and polar half-axis c.
 double spheroid_area(double a, double c) {
-  if (std::abs(a - c) < 1e-12 * a) return 4 * M_PI * a * a;
+  if (std::abs(a - c) < 1e-12 * a) return 4 * kPi * a * a;
   if (a > c) {
     const double e = std::sqrt(1 - c * c / (a * a));
-    return 2 * M_PI * a * a * (1 + (1 - e * e) / e * std::atanh(e));
+    return 2 * kPi * a * a * (1 + (1 - e * e) / e * std::atanh(e));
   }
   const double e = std::sqrt(1 - a * a / (c * c));
-  return 2 * M_PI * a * a * (1 + c / (a * e) * std::asin(e));
+  return 2 * kPi * a * a * (1 + c / (a * e) * std::asin(e));
 }
 
 std::vector<Vec2> rounded_rectangle(double w, double l, double r, int per_corner) {
@@ -49,7 +49,7 @@ std::vector<Vec2> rounded_rectangle(double w, double l, double r, int per_corner
   const Vec2 centres[4] = {{w / 2 - r, l / 2 - r}, {-w / 2 + r, l / 2 - r}, {-w / 2 + r, -l / 2 + r}, {w / 2 - r, -l / 2 + r}};
   for (int c = 0; c < 4; ++c)
     for (int k = 0; k <= per_corner; ++k) {
-      const double a = M_PI / 2 * (c + double(k) / per_corner);
+      const double a = kPi / 2 * (c + double(k) / per_corner);
       p.push_back(centres[c] + r * Vec2(std::cos(a), std::sin(a)));
     }
   return p;
@@ -95,10 +95,10 @@ ObjectSpec read_household_object(const ConfigSection& item) {
     shape.kind = "revolve";
     shape.segments = int(s.integer("segments", 96, "facets around the axis (a multiple of 4)", 8, 4096));
     for (int i = 0; i <= rings; ++i) {
-      const double phi = M_PI * i / rings;
+      const double phi = kPi * i / rings;
       shape.polygon.emplace_back(i == 0 || i == rings ? 0.0 : a * std::sin(phi), c * (1 - std::cos(phi)));
     }
-    t.volume = 4.0 / 3.0 * M_PI * a * a * c;
+    t.volume = 4.0 / 3.0 * kPi * a * a * c;
     t.area = spheroid_area(a, c);
   } else if (spec.shape_kind == "box") {
     const auto size = s.numbers("size", {}, "[x, y, z] edge lengths (m)");
@@ -119,9 +119,9 @@ ObjectSpec read_household_object(const ConfigSection& item) {
     shape.kind = "extrude";
     shape.polygon = rounded_rectangle(size[0], size[1], r, n);
     shape.length = size[2];
-    const double base = size[0] * size[1] - (4 - M_PI) * r * r;
+    const double base = size[0] * size[1] - (4 - kPi) * r * r;
     t.volume = base * size[2];
-    t.area = 2 * base + (2 * (size[0] + size[1]) - 8 * r + 2 * M_PI * r) * size[2];
+    t.area = 2 * base + (2 * (size[0] + size[1]) - 8 * r + 2 * kPi * r) * size[2];
   } else {  // extrude
     shape.kind = "extrude";
     shape.polygon = s.points2("polygon", "cross-section (u, v), counter-clockwise, metres", 3);

@@ -163,11 +163,11 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
 Eigen::Matrix3d up_to_z(const std::string& up, const std::string& source) {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   if (up == "z") return I;
-  if (up == "-z") return Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
-  if (up == "y") return Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()).toRotationMatrix();   // y -> z
-  if (up == "-y") return Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()).toRotationMatrix();
-  if (up == "x") return Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitY()).toRotationMatrix();  // x -> z
-  if (up == "-x") return Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
+  if (up == "-z") return Eigen::AngleAxisd(kPi, Vec3::UnitX()).toRotationMatrix();
+  if (up == "y") return Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()).toRotationMatrix();   // y -> z
+  if (up == "-y") return Eigen::AngleAxisd(-kPi / 2, Vec3::UnitX()).toRotationMatrix();
+  if (up == "x") return Eigen::AngleAxisd(-kPi / 2, Vec3::UnitY()).toRotationMatrix();  // x -> z
+  if (up == "-x") return Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()).toRotationMatrix();
   throw InputError(source + ": up axis '" + up + "' is not one of x, y, z, -x, -y, -z, auto");
 }
 

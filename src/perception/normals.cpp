@@ -26,11 +26,6 @@ Eigen::Matrix3d covariance_of(const std::vector<Vec3>& points, const std::vector
   return cov / double(index.size());
 }
 
-double median(std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 /// Unit vector from `p` toward `viewpoint`; +z if they coincide.
 Vec3 toward(const Vec3& p, const Vec3& viewpoint) {
@@ -60,11 +55,11 @@ CloudScale cloud_scale(const std::vector<Vec3>& points, const Neighbours& neighb
     // k points uniform over a disc of radius r have in-plane variances r²/4 each: the disc's area
     // per point is π r² / k = 2π (λ1 + λ2) / k. Unlike the nearest-neighbour distance this does
     // not grow with the noise off the plane.
-    spacing.push_back(std::sqrt(2.0 * M_PI * (lambda(1) + lambda(2)) / double(index.size())));
+    spacing.push_back(std::sqrt(2.0 * kPi * (lambda(1) + lambda(2)) / double(index.size())));
   }
   scale.samples = residual.size();
-  scale.spacing = median(spacing);
-  scale.noise = median(residual);
+  scale.spacing = upper_median_in_place(spacing);
+  scale.noise = upper_median_in_place(residual);
   return scale;
 }
 
@@ -77,7 +72,7 @@ int choose_neighbours(const std::vector<Vec3>& points, const Neighbours& neighbo
   // Measure the noise over at least a disc of kMeasureRadius: a denser cloud's 30 neighbours can
   // lie within one of a disparity sensor's depth steps (about 3 mm at 1 m), where they are exactly
   // coplanar and the noise reads zero.
-  int measured_at = int(std::min<double>(kMaxMeasure, std::ceil(M_PI * kMeasureRadius * kMeasureRadius /
+  int measured_at = int(std::min<double>(kMaxMeasure, std::ceil(kPi * kMeasureRadius * kMeasureRadius /
                                                                   (scale.spacing * scale.spacing))));
   measured_at = std::min<int>(measured_at, int(points.size()));
   if (measured_at > kFirst) scale = cloud_scale(points, neighbours, measured_at);
@@ -127,7 +122,7 @@ int normal_neighbours_for(const CloudScale& scale, std::size_t point_count) {
   constexpr double kTilt = 0.05;  // rad: the PCA normal's expected tilt under the noise
   constexpr int kMin = 10, kMax = 200;
   if (!(scale.spacing > 0.0) || !std::isfinite(scale.noise)) return kMin;
-  const double k = 2.0 * std::sqrt(M_PI) * scale.noise / (scale.spacing * kTilt);
+  const double k = 2.0 * std::sqrt(kPi) * scale.noise / (scale.spacing * kTilt);
   const double cap = std::max(double(kMin), std::min(double(kMax), double(point_count) / 3.0));
   return int(std::lround(std::clamp(k, double(kMin), cap)));
 }

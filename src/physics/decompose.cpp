@@ -53,7 +53,7 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
       return;
     }
     for (int j = 0; j < segments; ++j) {
-      const double a = 2.0 * M_PI * j / segments;
+      const double a = 2.0 * kPi * j / segments;
       piece.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
     }
   };
@@ -109,7 +109,7 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
       for (int j = 0; j < segments; ++j) {  // off the axis: annular wedges between meridians
         ConvexPiece p;
         for (int side : {j, (j + 1) % segments}) {
-          const double a = 2.0 * M_PI * side / segments, ca = std::cos(a), sa = std::sin(a);
+          const double a = 2.0 * kPi * side / segments, ca = std::cos(a), sa = std::sin(a);
           for (const auto& [r, z] : {std::pair<double, double>{in_a, za}, {out.r_a, za}, {in_b, zb}, {out.r_b, zb}})
             p.vertices.emplace_back(r * ca, r * sa, z);
         }

@@ -372,7 +372,7 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
     const Vec3 approached = object_position();
     record();
     out.approach_displacement = (approached - settled).norm();
-    const double approach_tilt = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / M_PI;
+    const double approach_tilt = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / kPi;
     // 3. Close until both fingers stall (after at least the stall time) or the timeout.
     finger_target = 0.5 * opening + 0.04;
     double slow = 0.0, closing = 0.0;
@@ -402,7 +402,7 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
     run_for(o.hold_time, false);
     record();
     out.rise = object_position().z() - settled.z();
-    out.tilt_deg = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / M_PI;
+    out.tilt_deg = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / kPi;
     out.simulated_s = d->time;
     const bool touching = finger_touches(0) && finger_touches(1);
 

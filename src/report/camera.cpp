@@ -21,7 +21,7 @@ RenderCamera RenderCamera::looking_at(const Vec3& eye, const Vec3& target, int w
   k.width = width;
   k.height = height;
   // The image spans v in [-0.5, height - 0.5]: height pixels across the field of view.
-  k.fy = 0.5 * height / std::tan(0.5 * vertical_fov_deg * M_PI / 180.0);
+  k.fy = 0.5 * height / std::tan(0.5 * vertical_fov_deg * kPi / 180.0);
   k.fx = k.fy;
   k.cx = 0.5 * (width - 1);
   k.cy = 0.5 * (height - 1);

@@ -156,13 +156,6 @@ std::vector<std::uint32_t> grow_patch(const Cloud& samples, std::size_t seed, do
   return patch;
 }
 
-/// Two unit vectors completing unit `u` to an orthonormal basis.
-std::pair<Vec3, Vec3> perpendiculars(const Vec3& u) {
-  Eigen::Index axis;
-  u.cwiseAbs().minCoeff(&axis);
-  const Vec3 e1 = u.cross(Vec3::Unit(axis)).normalized();
-  return {e1, u.cross(e1)};
-}
 
 }  // namespace
 
@@ -180,8 +173,8 @@ CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& 
   // 1. Samples, then the view direction, then the key of the per-call root substream.
   const Cloud samples = eval::sample_surface(mesh, options.samples, rng);
   const std::size_t n = samples.size();
-  const double azimuth = rng.uniform(0.0, 2.0 * M_PI);
-  const double elevation = rng.uniform(options.elevation_min_deg, options.elevation_max_deg) * M_PI / 180.0;
+  const double azimuth = rng.uniform(0.0, 2.0 * kPi);
+  const double elevation = rng.uniform(options.elevation_min_deg, options.elevation_max_deg) * kPi / 180.0;
   const RandomStream root = rng.substream(rng.next_u64());
 
   CutView view;
@@ -235,7 +228,7 @@ CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& 
       const double theta = std::min(std::acos(std::min(1.0, std::abs(samples.normals[k].dot(u)))), theta_cap);
       z_noisy = z + expected_axial_sigma(noise, camera, z, theta) * s.gaussian();
       const double sigma_m = expected_lateral_sigma_px(noise, theta) * z / camera.intrinsics.fx;
-      const auto [e1, e2] = perpendiculars(u);
+      const auto [e1, e2] = perpendicular_basis_from_smallest_axis(u);
       const double g1 = s.gaussian(), g2 = s.gaussian();
       lateral = sigma_m * (g1 * e1 + g2 * e2);
       if (!(z_noisy > 0)) continue;  // behind the sensor: no return

@@ -15,7 +15,7 @@
 namespace symgrasp::sim {
 namespace {
 
-constexpr double kHalfPi = M_PI / 2;
+constexpr double kHalfPi = kPi / 2;
 
 enum class Cause : std::uint8_t { kValid, kNoHit, kShadow, kEdge, kGrazing, kHole, kRange };
 
@@ -30,7 +30,7 @@ double expected_axial_sigma(const NoiseModel& m, const KinectCamera&, double z, 
   if (m.model == "disparity") return m.khoshelham_k * z * z;
   if (m.model == "nguyen") {
     double s = m.nguyen_axial_a + m.nguyen_axial_b * (z - m.nguyen_axial_z0) * (z - m.nguyen_axial_z0);
-    if (theta > M_PI / 3) s += m.nguyen_angle_c * theta * theta / (std::sqrt(z) * (kHalfPi - theta) * (kHalfPi - theta));
+    if (theta > kPi / 3) s += m.nguyen_angle_c * theta * theta / (std::sqrt(z) * (kHalfPi - theta) * (kHalfPi - theta));
     return s;
   }
   throw InputError("noise model '" + m.model + "' is not one of disparity, nguyen, none");
@@ -48,7 +48,7 @@ double disparity_depth(const NoiseModel& m, const KinectCamera& cam, double z, d
   return q > 0 ? fb / q : 0.0;
 }
 
-double nguyen_theta_cap(const SensorOptions& o) { return std::clamp(o.grazing_max_deg, 0.0, 89.0) * M_PI / 180.0; }
+double nguyen_theta_cap(const SensorOptions& o) { return std::clamp(o.grazing_max_deg, 0.0, 89.0) * kPi / 180.0; }
 
 double expected_lateral_sigma_px(const NoiseModel& m, double theta) {
   if (m.model != "nguyen") return 0.0;
@@ -115,7 +115,7 @@ SensorFrame simulate_frame(const RayCaster& caster, const KinectCamera& camera, 
     cause = std::move(marked);
   }
   if (o.grazing) {
-    const float limit = float(o.grazing_max_deg * M_PI / 180.0);
+    const float limit = float(o.grazing_max_deg * kPi / 180.0);
     for (std::size_t i = 0; i < N; ++i)
       if (cause[i] == Cause::kValid && theta[i] > limit) cause[i] = Cause::kGrazing;
   }

@@ -21,7 +21,6 @@ using namespace symgrasp::perception;
 namespace {
 
 constexpr double kMm = 1e-3;
-constexpr double kPi = 3.14159265358979323846;
 
 enum Id : int { kNone = 0, kTable = 1, kSphere = 2, kBox = 3 };
 

@@ -17,7 +17,6 @@ using namespace symgrasp::physics;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = 9.81;
 
 /// A solid cylinder standing on z = 0 of its frame: one convex piece (a 48-gon prism).

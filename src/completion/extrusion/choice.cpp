@@ -9,8 +9,8 @@ namespace symgrasp::completion {
 double rotational_explained(const Cloud& cloud, const Line& axis, double tolerance_deg, double cap_deg) {
   if (!cloud.has_normals() || cloud.size() == 0) return 0.0;
   const Vec3 d = axis.direction.normalized();
-  const double limit = std::sin(tolerance_deg * M_PI / 180.0);
-  const double cap_cos = std::cos(cap_deg * M_PI / 180.0);
+  const double limit = std::sin(tolerance_deg * kPi / 180.0);
+  const double cap_cos = std::cos(cap_deg * kPi / 180.0);
   std::size_t explained = 0, informative = 0, explained_all = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Vec3 radial = (cloud.points[i] - axis.point) - d * d.dot(cloud.points[i] - axis.point);

@@ -17,7 +17,6 @@
 namespace symgrasp::completion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 /// Greedy mode seeking of unit votes on the sphere, antipodes identified. Returns cluster centres
@@ -109,12 +108,6 @@ std::vector<Vec2> hull_of(const std::vector<Vec2>& pts) {
   return out;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 /// Points reflected about the line {x : m·x = c} (m unit).
 Vec2 reflect(const Vec2& p, const Vec2& m, double c) { return p - 2.0 * (m.dot(p) - c) * m; }
@@ -362,8 +355,8 @@ LinearFit fit_linear(const Cloud& cloud, const LinearOptions& o, RandomStream& r
     uv[i] = Vec2(q.x(), q.y());
     w[i] = q.z();
   }
-  fit.w_min = quantile(w, o.trim_share);
-  fit.w_max = quantile(w, 1.0 - o.trim_share);
+  fit.w_min = nearest_rank_quantile(w, o.trim_share);
+  fit.w_max = nearest_rank_quantile(w, 1.0 - o.trim_share);
   if (o.table && vertical) {
     // Where the axis line through the origin meets the table.
     const double t = -o.table->signed_distance(origin) / o.table->normal.dot(axis);
@@ -375,7 +368,7 @@ LinearFit fit_linear(const Cloud& cloud, const LinearOptions& o, RandomStream& r
       const Vec2 d(std::cos(k * kPi / 36), std::sin(k * kPi / 36));
       std::vector<double> proj(n);
       for (std::size_t i = 0; i < n; ++i) proj[i] = d.dot(uv[i]);
-      const double lo = quantile(proj, o.trim_share), hi = quantile(proj, 1.0 - o.trim_share);
+      const double lo = nearest_rank_quantile(proj, o.trim_share), hi = nearest_rank_quantile(proj, 1.0 - o.trim_share);
       for (std::size_t i = 0; i < n; ++i)
         if (proj[i] < lo || proj[i] > hi) keep[i] = 0;
     }

@@ -17,15 +17,8 @@
 namespace symgrasp::completion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-/// Two unit vectors completing `d` to a right-handed orthonormal basis (deterministic).
-std::pair<Vec3, Vec3> perpendicular_basis(const Vec3& d) {
-  const Vec3 helper = std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 e1 = (helper - helper.dot(d) * d).normalized();
-  return {e1, d.cross(e1)};
-}
 
 /// Direction oriented to +z; a horizontal one to +x, then +y.
 Vec3 oriented(Vec3 d) {
@@ -66,20 +59,7 @@ Line pca_line(const std::vector<Vec3>& pts) {
 // Centre height of profile bin b of width `bin` starting at h0.
 double hc_of_bin(double h0, double bin, int b) { return h0 + (b + 0.5) * bin; }
 
-double median_of(std::vector<double> v) {
-  const std::size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  double hi = v[m];
-  if (v.size() % 2 == 1) return hi;
-  const double lo = *std::max_element(v.begin(), v.begin() + m);
-  return 0.5 * (lo + hi);
-}
 
-double quantile_of(std::vector<double> v, double q) {
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
 
 /// Bilinear (soft) binning of mass `w` at continuous cell coordinate (gr, gh) of the padded
 /// W × H grid `buf` (cell i's centre at i + 0.5); mass on the padding ring is cleared later (it
@@ -551,7 +531,7 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
   int inner_bins = 0, inner_points = 0, outer_bins = 0;
   for (int b = 0; b < nb; ++b) {
     if (!outer[b].empty()) r_out[b] = median_of(outer[b]);
-    else if (!cap[b].empty() && inner[b].empty()) r_out[b] = quantile_of(cap[b], 0.95);
+    else if (!cap[b].empty() && inner[b].empty()) r_out[b] = nearest_rank_quantile(cap[b], 0.95);
     if (inner[b].size() >= 2) {
       const double ri = median_of(inner[b]);
       if (std::isnan(r_out[b]) || ri < r_out[b] - 0.5 * bin) {

@@ -24,7 +24,6 @@ namespace {
 constexpr std::size_t kMinPoints = 11;        // parameters of a superquadric
 constexpr std::size_t kMinScalePoints = 22;   // 2 × parameters: fewer and a scale is skipped
 constexpr double kSkipShare = 0.8;            // voxel scale keeping more than this share: skipped
-constexpr double kPi = 3.14159265358979323846;
 
 // Scalar part of a double or a (nested) Jet: for branch decisions only.
 inline double value_of(double x) { return x; }

@@ -18,7 +18,6 @@
 namespace symgrasp::completion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 /// δ1 contribution of a mirrored point behind the camera, or of any point when the mask is empty.
 constexpr double kFarPx = 1e4;
 /// The distance transform is computed on the mask's bounding box grown by this many pixels.

@@ -20,7 +20,6 @@
 namespace symgrasp::completion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 RandomStream stream(const std::string& stage) {

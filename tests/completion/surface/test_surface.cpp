@@ -20,7 +20,6 @@
 namespace symgrasp::completion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 RandomStream stream(const std::string& stage) {
   return RandomStream(StreamKey{11, "test_surface", "can", "", 0, stage});

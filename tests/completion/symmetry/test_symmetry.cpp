@@ -25,7 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 const Vec2 kC3(0.35, 0.0);  // the camera's horizontal viewing direction at C3 is +x
 
