@@ -58,7 +58,7 @@ function(symgrasp_module name)
   target_link_libraries(symgrasp_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
 endfunction()
 
-foreach(module core io eval perception sim completion results arm grasp physics report pipeline app)
+foreach(module core io eval perception sim completion results arm grasp physics report pipeline app python)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt")
     add_subdirectory(src/${module})
   endif()

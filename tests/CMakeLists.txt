@@ -21,3 +21,8 @@ endforeach()
 
 # The documents the repository cites, and the paper-to-code map (docs/PAPER.md).
 add_subdirectory(docs)
+
+# The Python module's pytest suite and examples (tests/python), where the module is built.
+if(TARGET symgrasp_python)
+  add_subdirectory(python)
+endif()

@@ -18,6 +18,16 @@
 #include "report/report.hpp"
 #include "results/results.hpp"
 
+namespace symgrasp {
+namespace pipeline {
+struct CompletionSpec;
+struct Completion;
+}  // namespace pipeline
+namespace perception {
+struct PerceptionOptions;
+}  // namespace perception
+}  // namespace symgrasp
+
 namespace symgrasp::app {
 
 namespace fs = std::filesystem;
@@ -231,6 +241,26 @@ struct CompleteOptions {
 /// others were completed), 1 internal error.
 int complete_command(const CompleteOptions& options);
 
+/// `bench complete --config`'s settings (shared with the Python module): the sections symmetry,
+/// superquadric and extrusion into `spec` (read_completion_spec; the method is not read) and
+/// perception into `perception`; the config's other sections are skipped (an experiment's config
+/// may be given as it is), then any unknown key is an InputError naming file, line and key.
+void read_complete_settings(const io::ConfigSection& config, pipeline::CompletionSpec& spec,
+                            perception::PerceptionOptions& perception);
+
+/// \brief One cloud completed as `bench complete --cloud` completes it once read (shared with the
+/// Python module): `viewpoint` and `table` are in the cloud file's units and are scaled by
+/// `metres_per_unit` with the points (`cloud` is already in metres), a warning naming `source` when
+/// the cloud's centre lies outside a depth sensor's range (0.3-6 m from the viewpoint), then
+/// pipeline::observe_cloud (up, perception.normal_neighbours) and pipeline::complete.
+/// \param view_out when given, receives the View that was completed.
+/// \throws InputError from observe_cloud (empty cloud, bad up, viewpoint at the centroid, ...).
+pipeline::Completion complete_cloud(const Cloud& cloud, double metres_per_unit, const Vec3& viewpoint,
+                                    const std::optional<Plane>& table, const Vec3& up,
+                                    const pipeline::CompletionSpec& spec,
+                                    const perception::PerceptionOptions& perception, const std::string& source,
+                                    View* view_out = nullptr);
+
 /// Options of `bench grasp`.
 struct GraspOptions {
   fs::path mesh;                          ///< any format assimp reads; normalized like dataset meshes
@@ -254,6 +284,11 @@ int grasp_command(const GraspOptions& options);
 
 /// `bench run`: returns the exit code (0 ok, 1 internal error, 2 bad input).
 int run_command(const RunOptions& options);
+/// `bench run` without the mapping of exceptions to exit codes (run_command wraps it; the Python
+/// module calls it): 0 when the run finished; InputError for bad input (what `bench run` exits 2
+/// on), any other exception for an internal error. `merged`: a merge's trials (nullptr for a run).
+int execute_run(const RunOptions& options,
+                const std::map<std::string, std::vector<results::TrialRecord>>* merged = nullptr);
 /// `bench list WHAT` (all, experiments, datasets, objects, locations, metrics).
 int list_command(const std::string& what, const std::optional<fs::path>& meshes);
 /// `bench check`: compares results with a baseline; 3 on a regression. With `update`, writes the

@@ -53,13 +53,7 @@ pipeline::Method chosen_method(const CompleteOptions& options) {
 void read_settings(const CompleteOptions& options, pipeline::CompletionSpec& spec,
                    perception::PerceptionOptions& perception) {
   if (!options.config) return;
-  const io::ConfigSection config = io::ConfigSection::load_file(*options.config);
-  spec = pipeline::read_completion_spec(config);
-  perception = read_perception(config);
-  // An experiment's config may be given as it is: its other sections are not for this verb.
-  for (const std::string& key : config.keys())
-    if (key != "symmetry" && key != "superquadric" && key != "extrusion" && key != "perception") config.skip(key);
-  config.check_no_unknown_keys();
+  read_complete_settings(io::ConfigSection::load_file(*options.config), spec, perception);
 }
 
 std::optional<Plane> given_table(const CompleteOptions& options) {
@@ -105,20 +99,9 @@ pipeline::Completion complete_one_cloud(const CompleteOptions& options, const st
   double scale = 1.0;
   const Cloud cloud = io::read_cloud(file, nullptr, units, &scale);
   const Vec3 viewpoint = options.viewpoint * scale;
-  std::optional<Plane> table = given;
-  if (table) table->offset *= scale;
-  {
-    Vec3 centroid = Vec3::Zero();
-    for (const Vec3& p : cloud.points) centroid += p;
-    centroid /= double(cloud.size());
-    const double d = (centroid - viewpoint).norm();
-    if (d < 0.3 || d > 6.0)
-      spdlog::warn("{}: the cloud's centre is {:.3g} m from the viewpoint, outside a depth sensor's range: check "
-                   "--viewpoint and --units", file.string(), d);
-  }
-  const View view = pipeline::observe_cloud(cloud, viewpoint, table, options.up.value_or(Vec3::UnitZ()),
-                                            perception.normal_neighbours);
-  pipeline::Completion c = pipeline::complete(view, table, spec);
+  View view;
+  pipeline::Completion c = complete_cloud(cloud, scale, options.viewpoint, given, options.up.value_or(Vec3::UnitZ()),
+                                          spec, perception, file.string(), &view);
   Json params = Json::object();
   params["cloud"] = file.string();
   params["viewpoint"] = Json(Json::Array{viewpoint.x(), viewpoint.y(), viewpoint.z()});
@@ -269,6 +252,40 @@ int complete_scene(const CompleteOptions& options, const pipeline::CompletionSpe
 }
 
 }  // namespace
+
+void read_complete_settings(const io::ConfigSection& config, pipeline::CompletionSpec& spec,
+                            perception::PerceptionOptions& perception) {
+  spec = pipeline::read_completion_spec(config);
+  perception = read_perception(config);
+  // An experiment's config may be given as it is: its other sections are not for this verb.
+  for (const std::string& key : config.keys())
+    if (key != "symmetry" && key != "superquadric" && key != "extrusion" && key != "perception") config.skip(key);
+  config.check_no_unknown_keys();
+}
+
+pipeline::Completion complete_cloud(const Cloud& cloud, double metres_per_unit, const Vec3& viewpoint_in_units,
+                                    const std::optional<Plane>& given, const Vec3& up,
+                                    const pipeline::CompletionSpec& spec,
+                                    const perception::PerceptionOptions& perception, const std::string& source,
+                                    View* view_out) {
+  // The viewpoint and the table are in the cloud's frame and units: converted with the points.
+  const Vec3 viewpoint = viewpoint_in_units * metres_per_unit;
+  std::optional<Plane> table = given;
+  if (table) table->offset *= metres_per_unit;
+  if (cloud.size() > 0) {
+    Vec3 centroid = Vec3::Zero();
+    for (const Vec3& p : cloud.points) centroid += p;
+    centroid /= double(cloud.size());
+    const double d = (centroid - viewpoint).norm();
+    if (d < 0.3 || d > 6.0)
+      spdlog::warn("{}: the cloud's centre is {:.3g} m from the viewpoint, outside a depth sensor's range: check "
+                   "--viewpoint and --units", source, d);
+  }
+  View view = pipeline::observe_cloud(cloud, viewpoint, table, up, perception.normal_neighbours);
+  pipeline::Completion c = pipeline::complete(view, table, spec);
+  if (view_out) *view_out = std::move(view);
+  return c;
+}
 
 int complete_command(const CompleteOptions& options) {
   return run_verb([&] {

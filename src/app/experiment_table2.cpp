@@ -67,20 +67,6 @@ struct Table2Settings {
 
 bool has(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
-/// What planning sees of a perceived clutter object: the box of its points in world x-y, from the
-/// table up to its highest point, grown by `margin` (the unseen back is unknown: a box is the
-/// conservative stand-in).
-Mesh clutter_box(const Cloud& cloud, double table_z, double margin) {
-  const Box3 b = bounding_box(cloud.points);
-  Mesh m = make_extruded_polygon({{b.min.x() - margin, b.min.y() - margin},
-                                  {b.max.x() + margin, b.min.y() - margin},
-                                  {b.max.x() + margin, b.max.y() + margin},
-                                  {b.min.x() - margin, b.max.y() + margin}},
-                                 b.max.z() + margin - table_z);
-  for (Vec3& v : m.vertices) v.z() += table_z;
-  return m;
-}
-
 /// One cell: perceive, complete, plan once; then every execution. Returns the execution rows (or
 /// one failed row).
 std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Settings& s,
@@ -146,10 +132,7 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
   const grasp::ArmReach arm;
   const grasp::GraspPlanner planner(completed.mesh, planned_obstacles, s.planner, &arm);
   RandomStream plan_rng = ctx.stream(t, "grasp");
-  const grasp::GraspPlan plan = completed.superquadric
-                                    ? planner.plan_superquadric(completed.superquadric->shape.world_T_sq,
-                                                                completed.superquadric->shape.size)
-                                    : planner.plan(completed.family, plan_rng);
+  const grasp::GraspPlan plan = plan_on_completion(planner, completed, plan_rng);
   base.set("grasps", plan.grasps.size());
   base.set("seeds", plan.seeds.size());
   base.set("candidates", plan.candidates);

@@ -5,7 +5,27 @@
 
 #include <algorithm>
 
+#include "pipeline/pipeline.hpp"
+
 namespace symgrasp::app {
+
+Mesh clutter_box(const Cloud& cloud, double table_z, double margin) {
+  const Box3 b = bounding_box(cloud.points);
+  Mesh m = make_extruded_polygon({{b.min.x() - margin, b.min.y() - margin},
+                                  {b.max.x() + margin, b.min.y() - margin},
+                                  {b.max.x() + margin, b.max.y() + margin},
+                                  {b.min.x() - margin, b.max.y() + margin}},
+                                 b.max.z() + margin - table_z);
+  for (Vec3& v : m.vertices) v.z() += table_z;
+  return m;
+}
+
+grasp::GraspPlan plan_on_completion(const grasp::GraspPlanner& planner, const pipeline::Completion& completion,
+                                    RandomStream& rng) {
+  return completion.superquadric ? planner.plan_superquadric(completion.superquadric->shape.world_T_sq,
+                                                             completion.superquadric->shape.size)
+                                 : planner.plan(completion.family, rng);
+}
 
 const std::vector<std::string>& judge_names() {
   static const std::vector<std::string> names{"physics", "geometric", "force-closure"};

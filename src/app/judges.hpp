@@ -18,6 +18,17 @@ namespace symgrasp::app {
 /// The judges in their default order (physics first).
 const std::vector<std::string>& judge_names();
 
+/// What planning sees of a perceived clutter object (Table II, the Python module): the box of its
+/// points in world x-y, from the table (z = `table_z`) up to its highest point, grown by `margin`
+/// (the unseen back is unknown: a box is the conservative stand-in). Metres, world frame.
+Mesh clutter_box(const Cloud& cloud, double table_z, double margin);
+
+/// The grasps Table II plans on a completion: the superquadric candidates for a superquadric
+/// (plan_superquadric on its frame and half axes), else plan() with the completion's family
+/// (rotational, linear or none) drawing from `rng`.
+grasp::GraspPlan plan_on_completion(const grasp::GraspPlanner& planner, const pipeline::Completion& completion,
+                                    RandomStream& rng);
+
 /// One judge's verdict on one execution.
 struct Judgement {
   bool success = false;
