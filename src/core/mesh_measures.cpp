@@ -77,13 +77,11 @@ MeshTopology mesh_topology(const Mesh& mesh) {
   return t;
 }
 
-std::size_t weld_vertices(Mesh& mesh, double tolerance) {
-  const std::size_t n = mesh.vertices.size();
-  // Vertices joined by an edge are never merged, even where they coincide: importers split
-  // vertices along UV seams into copies that share no face, whereas two distinct vertices at one
-  // position joined by an edge are the scan's own topology (merging them would collapse faces
-  // and open a closed surface).
-  std::vector<std::vector<int>> neighbours(n);
+namespace {
+
+/// Each vertex's neighbours along the faces' edges, sorted, without repeats.
+std::vector<std::vector<int>> edge_neighbours(const Mesh& mesh) {
+  std::vector<std::vector<int>> neighbours(mesh.vertices.size());
   for (const auto& f : mesh.faces)
     for (int k = 0; k < 3; ++k) {
       neighbours[f[k]].push_back(f[(k + 1) % 3]);
@@ -93,75 +91,109 @@ std::size_t weld_vertices(Mesh& mesh, double tolerance) {
     std::sort(nb.begin(), nb.end());
     nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
   }
-  std::vector<int> remap(n, -1);
+  return neighbours;
+}
+
+/// A weld in progress: the kept vertices, the original vertices merged into each, and where each
+/// original vertex went.
+struct Weld {
+  explicit Weld(const Mesh& m) : mesh(m), neighbours(edge_neighbours(m)), remap(m.vertices.size(), -1) {
+    kept.reserve(m.vertices.size());
+  }
+  const Mesh& mesh;
+  std::vector<std::vector<int>> neighbours;
+  std::vector<int> remap;
   std::vector<Vec3> kept;
-  std::vector<std::vector<int>> members;  // original vertices merged into each kept vertex
-  kept.reserve(n);
-  auto compatible = [&](int kept_index, int vertex) {
+  std::vector<std::vector<int>> members;
+
+  /// Whether `vertex` may merge into kept vertex `kept_index`: it shares an edge with none of its members.
+  bool compatible(int kept_index, int vertex) const {
     for (int m : members[kept_index])
       if (std::binary_search(neighbours[vertex].begin(), neighbours[vertex].end(), m)) return false;
     return true;
-  };
-  auto keep = [&](int vertex) {
+  }
+  /// Keeps `vertex` as a new vertex. \return its index among the kept ones.
+  int keep(int vertex) {
     kept.push_back(mesh.vertices[vertex]);
     members.push_back({vertex});
     return int(kept.size()) - 1;
+  }
+};
+
+/// Tolerance 0: a vertex merges with the first compatible kept vertex at exactly its position.
+void weld_exact(Weld& w) {
+  std::map<std::array<double, 3>, std::vector<int>> index;  // position -> kept vertices there
+  for (std::size_t i = 0; i < w.mesh.vertices.size(); ++i) {
+    const Vec3& v = w.mesh.vertices[i];
+    auto& here = index[{v.x(), v.y(), v.z()}];
+    int found = -1;
+    for (int j : here)
+      if (w.compatible(j, int(i))) { found = j; break; }
+    if (found < 0) here.push_back(found = w.keep(int(i)));
+    else w.members[found].push_back(int(i));
+    w.remap[i] = found;
+  }
+}
+
+/// Tolerance > 0: a grid hash with cell = tolerance; a vertex merges with the first compatible kept
+/// vertex within tolerance in its own or the 26 neighbouring cells.
+void weld_within(Weld& w, double tolerance) {
+  auto cell_of = [&](const Vec3& v) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(v.x() / tolerance)),
+                                    static_cast<long long>(std::floor(v.y() / tolerance)),
+                                    static_cast<long long>(std::floor(v.z() / tolerance))};
   };
-  if (tolerance <= 0.0) {
-    std::map<std::array<double, 3>, std::vector<int>> index;  // position -> kept vertices there
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& v = mesh.vertices[i];
-      auto& here = index[{v.x(), v.y(), v.z()}];
-      int found = -1;
-      for (int j : here)
-        if (compatible(j, int(i))) { found = j; break; }
-      if (found < 0) here.push_back(found = keep(int(i)));
-      else members[found].push_back(int(i));
-      remap[i] = found;
-    }
-  } else {
-    // Grid hash with cell = tolerance; a vertex merges with the first compatible kept vertex
-    // within tolerance in its own or the 26 neighbouring cells.
-    auto cell_of = [&](const Vec3& v) {
-      return std::array<long long, 3>{static_cast<long long>(std::floor(v.x() / tolerance)),
-                                      static_cast<long long>(std::floor(v.y() / tolerance)),
-                                      static_cast<long long>(std::floor(v.z() / tolerance))};
-    };
-    std::map<std::array<long long, 3>, std::vector<int>> grid;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& v = mesh.vertices[i];
-      const auto c = cell_of(v);
-      int found = -1;
-      for (int dx = -1; dx <= 1 && found < 0; ++dx)
-        for (int dy = -1; dy <= 1 && found < 0; ++dy)
-          for (int dz = -1; dz <= 1 && found < 0; ++dz) {
-            auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
-            if (it == grid.end()) continue;
-            for (int j : it->second)
-              if ((kept[j] - v).norm() <= tolerance && compatible(j, int(i))) { found = j; break; }
-          }
-      if (found < 0) grid[c].push_back(found = keep(int(i)));
-      else members[found].push_back(int(i));
-      remap[i] = found;
-    }
+  std::map<std::array<long long, 3>, std::vector<int>> grid;
+  for (std::size_t i = 0; i < w.mesh.vertices.size(); ++i) {
+    const Vec3& v = w.mesh.vertices[i];
+    const auto c = cell_of(v);
+    int found = -1;
+    for (int dx = -1; dx <= 1 && found < 0; ++dx)
+      for (int dy = -1; dy <= 1 && found < 0; ++dy)
+        for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (int j : it->second)
+            if ((w.kept[j] - v).norm() <= tolerance && w.compatible(j, int(i))) { found = j; break; }
+        }
+    if (found < 0) grid[c].push_back(found = w.keep(int(i)));
+    else w.members[found].push_back(int(i));
+    w.remap[i] = found;
   }
-  std::vector<Eigen::Vector3i> faces;
-  faces.reserve(mesh.faces.size());
+}
+
+/// The welded mesh: faces on the kept vertices without the collapsed ones, and only the vertices
+/// a face uses, in order of first use.
+Mesh welded_mesh(const Mesh& mesh, const Weld& w) {
+  Mesh out;
+  out.faces.reserve(mesh.faces.size());
   for (const auto& f : mesh.faces) {
-    const Eigen::Vector3i g(remap[f[0]], remap[f[1]], remap[f[2]]);
-    if (g[0] != g[1] && g[1] != g[2] && g[0] != g[2]) faces.push_back(g);
+    const Eigen::Vector3i g(w.remap[f[0]], w.remap[f[1]], w.remap[f[2]]);
+    if (g[0] != g[1] && g[1] != g[2] && g[0] != g[2]) out.faces.push_back(g);
   }
-  // Drop vertices no face uses, keeping order.
-  std::vector<int> compact(kept.size(), -1);
-  std::vector<Vec3> vertices;
-  for (auto& f : faces)
+  std::vector<int> compact(w.kept.size(), -1);
+  for (auto& f : out.faces)
     for (int k = 0; k < 3; ++k) {
-      if (compact[f[k]] < 0) { compact[f[k]] = int(vertices.size()); vertices.push_back(kept[f[k]]); }
+      if (compact[f[k]] < 0) { compact[f[k]] = int(out.vertices.size()); out.vertices.push_back(w.kept[f[k]]); }
       f[k] = compact[f[k]];
     }
-  const std::size_t merged = n - kept.size();
-  mesh.vertices = std::move(vertices);
-  mesh.faces = std::move(faces);
+  return out;
+}
+
+}  // namespace
+
+std::size_t weld_vertices(Mesh& mesh, double tolerance) {
+  // Vertices joined by an edge are never merged, even where they coincide: importers split
+  // vertices along UV seams into copies that share no face, whereas two distinct vertices at one
+  // position joined by an edge are the scan's own topology (merging them would collapse faces
+  // and open a closed surface).
+  Weld w(mesh);
+  if (tolerance <= 0.0) weld_exact(w);
+  else weld_within(w, tolerance);
+  Mesh welded = welded_mesh(mesh, w);
+  const std::size_t merged = mesh.vertices.size() - w.kept.size();
+  mesh.vertices = std::move(welded.vertices);
+  mesh.faces = std::move(welded.faces);
   return merged;
 }
 

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "grasp/grasp.hpp"
+#include "grasp/grasp_internal.hpp"
 
 namespace symgrasp::grasp {
 
@@ -11,50 +12,59 @@ namespace {
 double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
 }  // namespace
 
+NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,
+                                   const Grasp& current, const SearchOptions& options) {
+  const bool move_phi = family.kind == GraspFamily::Kind::rotational;
+  const bool move_alpha = family.kind != GraspFamily::Kind::none;
+  NeighbourMembers grasps;
+  for (int dp = -1; dp <= 1; ++dp)
+    for (int da = -1; da <= 1; ++da) {
+      if ((dp && !move_phi) || (da && !move_alpha)) continue;
+      if (!dp && !da) {
+        grasps[{0, 0}] = current;
+        continue;
+      }
+      Grasp g;
+      const Verdict v = planner.member(seed, family, current.phi + dp * options.delta_phi,
+                                       current.alpha + da * options.delta_alpha, g, false);
+      grasps[{dp, da}] = v == Verdict::ok ? std::optional<Grasp>(g) : std::nullopt;
+    }
+  return grasps;
+}
+
+std::optional<std::pair<Grasp, ArmReach::Solution>> best_move(const ArmReach& arm, const NeighbourMembers& grasps,
+                                                              const ArmReach::Solution& current,
+                                                              const SearchOptions& options, double& best,
+                                                              int& evaluations) {
+  std::optional<std::pair<Grasp, ArmReach::Solution>> move;
+  for (const auto& [key, g] : grasps) {
+    if (!g) continue;
+    for (int ds = -1; ds <= 1; ++ds) {
+      if (!key.first && !key.second && !ds) continue;
+      ++evaluations;
+      const auto s = arm.solve(*g, current.variant, current.branch, wrap_angle(current.psi + ds * options.delta_psi));
+      if (s && s->manipulability > best + 1e-12) {
+        best = s->manipulability;
+        move = std::make_pair(*g, *s);
+      }
+    }
+  }
+  return move;
+}
+
 SearchResult optimize_manipulability(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,
                                      const Grasp& start, const ArmReach::Solution& start_solution,
                                      const SearchOptions& options) {
   if (!planner.arm()) throw std::invalid_argument("optimize_manipulability: the planner has no arm");
   const ArmReach& arm = *planner.arm();
-  const bool move_phi = family.kind == GraspFamily::Kind::rotational;
-  const bool move_alpha = family.kind != GraspFamily::Kind::none;
-  // Members are checked geometrically, then solved at the neighbour's own ψ (not the planner's
-  // any-ψ lattice test).
-
   SearchResult r;
   r.grasp = start;
   r.solution = start_solution;
   r.manipulability_initial = r.manipulability_final = start_solution.manipulability;
   for (; r.moves < options.max_moves;) {
-    // Grasps at the 9 (φ, α) neighbours, each checked once.
-    std::map<std::pair<int, int>, std::optional<Grasp>> grasps;
-    for (int dp = -1; dp <= 1; ++dp)
-      for (int da = -1; da <= 1; ++da) {
-        if ((dp && !move_phi) || (da && !move_alpha)) continue;
-        if (!dp && !da) {
-          grasps[{0, 0}] = r.grasp;
-          continue;
-        }
-        Grasp g;
-        const Verdict v = planner.member(seed, family, r.grasp.phi + dp * options.delta_phi,
-                                         r.grasp.alpha + da * options.delta_alpha, g, false);
-        grasps[{dp, da}] = v == Verdict::ok ? std::optional<Grasp>(g) : std::nullopt;
-      }
+    const NeighbourMembers grasps = neighbour_members(planner, family, seed, r.grasp, options);
     double best = r.manipulability_final;
-    std::optional<std::pair<Grasp, ArmReach::Solution>> move;
-    for (const auto& [key, g] : grasps) {
-      if (!g) continue;
-      for (int ds = -1; ds <= 1; ++ds) {
-        if (!key.first && !key.second && !ds) continue;
-        ++r.evaluations;
-        const auto s = arm.solve(*g, r.solution.variant, r.solution.branch,
-                                 wrap_angle(r.solution.psi + ds * options.delta_psi));
-        if (s && s->manipulability > best + 1e-12) {
-          best = s->manipulability;
-          move = std::make_pair(*g, *s);
-        }
-      }
-    }
+    const auto move = best_move(arm, grasps, r.solution, options, best, r.evaluations);
     if (!move) break;
     r.grasp = move->first;
     r.solution = move->second;

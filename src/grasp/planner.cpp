@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "grasp/grasp.hpp"
+#include "grasp/grasp_internal.hpp"
 
 namespace symgrasp::grasp {
 
@@ -77,6 +78,133 @@ bool same_grasp(const Grasp& a, const Grasp& b, const PlannerOptions& o) {
   return std::acos(std::clamp(std::abs(a.closing.dot(b.closing)), 0.0, 1.0)) <= o.duplicate_angle;
 }
 
+/// What the seed steps of one plan share: the family, its axis frame and slice, and what a seed
+/// is checked against.
+struct SeedContext {
+  SeedContext(const GraspFamily& f, const PlannerOptions& options, const CollisionMesh& object_mesh,
+              const Obstacles& obstacles, const Vec3* com, const ArmReach* reach)
+      : o(options), object(object_mesh), seed_obstacles(obstacles), centre_of_mass(com), arm(reach),
+        frame(f.axis), rotational(f.kind == GraspFamily::Kind::rotational), linear(f.kind == GraspFamily::Kind::linear),
+        alpha_mid(0.5 * (f.alpha_min + f.alpha_max)), cap_cos(std::cos(30.0 * kPi / 180.0)) {}
+  const PlannerOptions& o;
+  const CollisionMesh& object;
+  const Obstacles& seed_obstacles;  ///< the object alone for a family seed, else every obstacle
+  const Vec3* centre_of_mass;
+  const ArmReach* arm;
+  AxisFrame frame;
+  bool rotational, linear;
+  double alpha_mid;  ///< m, the middle of the family's extent along its axis
+  double cap_cos;    ///< approaches within 30° of a linear axis are end-cap grasps
+};
+
+/// Whether a site lies in the seed slice: one δφ sector of a rotational shape (or on its axis),
+/// the δα slab at mid-extent and the end caps of a linear one, anywhere without a family.
+bool in_seed_slice(const Site& site, const SeedContext& c) {
+  if (c.rotational)
+    return c.frame.radius_of(site.point) < 0.005 || std::abs(c.frame.phi_of(site.point - c.frame.o)) < 0.5 * c.o.delta_phi;
+  if (c.linear) {
+    const double a = (site.point - c.frame.o).dot(c.frame.u);
+    return std::abs(a - c.alpha_mid) < 0.5 * c.o.delta_alpha || std::abs(site.normal.dot(c.frame.u)) > c.cap_cos;
+  }
+  return true;
+}
+
+/// Step 1, approach sites: area-weighted samples in batches of 10 000 (at most 200) until `sites`
+/// lie in the seed slice.
+std::vector<Site> approach_sites(const Mesh& mesh, const SeedContext& c, RandomStream& rng) {
+  std::vector<Site> slice;
+  for (int batch = 0; batch < 200 && slice.size() < std::size_t(c.o.sites); ++batch)
+    for (const Site& site : sample_sites(mesh, 10000, rng))
+      if (slice.size() < std::size_t(c.o.sites) && in_seed_slice(site, c)) slice.push_back(site);
+  return slice;
+}
+
+/// Step 2, the candidates at one site: approach along the inward normal (and straight down a
+/// family's axis at upward-facing sites: a bevelled rim or a rounded shoulder is gripped from
+/// above, not along its tilted normal), closing directions over 180° perpendicular to it, centres
+/// at each depth and at the middle of the material under the site.
+std::vector<Grasp> site_candidates(const Site& s, const SeedContext& c) {
+  const PlannerOptions& o = c.o;
+  const AxisFrame& frame = c.frame;
+  const double down_cos = std::cos(60.0 * kPi / 180.0);
+  std::vector<Vec3> approaches{-s.normal};
+  if ((c.rotational || c.linear) && s.normal.dot(frame.u) > down_cos && s.normal.dot(frame.u) < 0.999)
+    approaches.push_back(-frame.u);
+  std::vector<Grasp> candidates;
+  for (const Vec3& a : approaches) {
+    // Closing directions start from the shape's own: radial about a rotational axis (a wall's
+    // rim needs a radial closing within the friction cone's 26.6°), along a linear one, else up.
+    Vec3 hint = Vec3::UnitZ();
+    if (c.rotational) {
+      const Vec3 radial = s.point - frame.o - (s.point - frame.o).dot(frame.u) * frame.u;
+      if (radial.norm() > 1e-4) hint = radial.normalized();
+    } else if (c.linear) {
+      hint = frame.u;
+    }
+    const Vec3 e1 = perpendicular(a, hint), e2 = a.cross(e1);
+    // The middle of the material under the site: its first exit along the approach, halved.
+    std::vector<double> depths = o.depths;
+    for (const LineCrossing& x : c.object.crossings(s.point, a, 1e-6, c.object.bounds().extents().norm()))
+      if (x.normal.dot(a) > 0.0) {
+        depths.push_back(0.5 * x.t);
+        break;
+      }
+    for (int k = 0; k < o.closing_directions; ++k) {
+      const double angle = kPi * k / o.closing_directions;
+      for (double depth : depths) {
+        Grasp& g = candidates.emplace_back();
+        g.approach = a;
+        g.closing = std::cos(angle) * e1 + std::sin(angle) * e2;
+        g.centre = s.point + depth * a;
+      }
+    }
+  }
+  return candidates;
+}
+
+/// A valid family seed moved to its family's reference member: φ = 0 about a rotational axis, or
+/// mid-extent along a linear one (end caps stay). \return whether it moved.
+bool move_to_reference(Grasp& g, const SeedContext& c) {
+  const AxisFrame& frame = c.frame;
+  double phi = 0.0, alpha = 0.0;
+  if (c.rotational) {
+    const Vec3 radial = g.centre - frame.o;
+    const double r = frame.radius_of(g.centre);
+    const Vec3 dir = r > 0.005 ? radial : (std::abs(g.approach.dot(frame.u)) < 0.99 ? g.approach : g.closing);
+    phi = frame.phi_of(dir);
+  } else if (std::abs(g.approach.dot(frame.u)) < c.cap_cos) {
+    alpha = (g.centre - frame.o).dot(frame.u) - c.alpha_mid;
+  }
+  if (phi == 0.0 && alpha == 0.0) return false;
+  g = transform_grasp(g, frame, -phi, -alpha);
+  return true;
+}
+
+/// Step 3, collision filter and IK: the candidate checked (a family seed without IK and
+/// obstacles, another member may be reachable and free), then moved to its family's reference
+/// and checked there; a candidate without a family must have an arm solution.
+Verdict check_seed(Grasp& g, const SeedContext& c) {
+  const auto geometric = [&](Grasp& candidate) {
+    return check_grasp(candidate, c.object, c.seed_obstacles, c.o.gripper, c.o.check, c.centre_of_mass);
+  };
+  Verdict v = geometric(g);
+  if (v == Verdict::ok && (c.rotational || c.linear)) {
+    if (move_to_reference(g, c)) v = geometric(g);
+  } else if (v == Verdict::ok && c.arm && !c.arm->reachable(g)) {
+    v = Verdict::no_ik;
+  }
+  return v;
+}
+
+/// Appends a valid seed unless it duplicates one already kept; its family is its index.
+void add_seed(Grasp g, const PlannerOptions& o, GraspPlan& plan) {
+  bool duplicate = false;
+  for (const Grasp& other : plan.seeds) duplicate = duplicate || same_grasp(g, other, o);
+  if (duplicate) return;
+  g.family = int(plan.seeds.size());
+  plan.seeds.push_back(g);
+}
+
 }  // namespace
 
 GraspPlanner::GraspPlanner(const Mesh& completed, Obstacles obstacles, PlannerOptions options, const ArmReach* arm)
@@ -108,125 +236,51 @@ Verdict GraspPlanner::member(const Grasp& seed, const GraspFamily& family, doubl
   return check(out, with_ik);
 }
 
+std::vector<std::pair<double, double>> family_members(const Grasp& seed, const GraspFamily& family,
+                                                      const PlannerOptions& o) {
+  std::vector<std::pair<double, double>> members;  // (φ, α)
+  if (family.kind == GraspFamily::Kind::rotational) {
+    const int around = int(std::lround(2.0 * kPi / o.delta_phi));
+    for (int k = 0; k < around; ++k) members.emplace_back(k * o.delta_phi, 0.0);
+  } else if (std::abs(seed.approach.dot(family.axis.direction.normalized())) >= std::cos(30.0 * kPi / 180.0)) {
+    members.emplace_back(0.0, 0.0);  // an end-cap grasp: moving along the axis leaves the cap
+  } else {
+    const double alpha_mid = 0.5 * (family.alpha_min + family.alpha_max);
+    const int lo = int(std::ceil((family.alpha_min - alpha_mid) / o.delta_alpha - 1e-9));
+    const int hi = int(std::floor((family.alpha_max - alpha_mid) / o.delta_alpha + 1e-9));
+    for (int k = lo; k <= hi; ++k) members.emplace_back(0.0, k * o.delta_alpha);
+  }
+  return members;
+}
+
 GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const {
   Stopwatch clock;
   GraspPlan plan;
-  const PlannerOptions& o = options_;
-  const bool rotational = family.kind == GraspFamily::Kind::rotational;
-  const bool linear = family.kind == GraspFamily::Kind::linear;
-  const AxisFrame frame(family.axis);
-  const double alpha_mid = 0.5 * (family.alpha_min + family.alpha_max);
-  const double cap_cos = std::cos(30.0 * kPi / 180.0);
-
-  // 1. Approach sites: the seed slice of the shape (all of it without a family).
-  const auto in_slice = [&](const Site& site) {
-    if (rotational)
-      return frame.radius_of(site.point) < 0.005 || std::abs(frame.phi_of(site.point - frame.o)) < 0.5 * o.delta_phi;
-    if (linear) {
-      const double a = (site.point - frame.o).dot(frame.u);
-      return std::abs(a - alpha_mid) < 0.5 * o.delta_alpha || std::abs(site.normal.dot(frame.u)) > cap_cos;
-    }
-    return true;
-  };
-  std::vector<Site> slice;
-  for (int batch = 0; batch < 200 && slice.size() < std::size_t(o.sites); ++batch)
-    for (const Site& site : sample_sites(mesh_, 10000, rng))
-      if (slice.size() < std::size_t(o.sites) && in_slice(site)) slice.push_back(site);
-
-  // 2. Seeds: approach along the inward normal, closing directions perpendicular, several depths.
-  //    Family seeds are checked without IK and obstacles (another member may be reachable and
-  //    free), then moved to the family's reference (φ = 0, or mid-extent) and deduplicated.
   // A family seed is checked against the object alone: the table and clutter may block it at the
   // slice's φ or α but not at other members, which are all checked against everything.
   Obstacles none;
   none.table = false;
-  const Obstacles& seed_obstacles = rotational || linear ? none : obstacles_;
-  const auto geometric = [&](Grasp& g) {
-    return check_grasp(g, object_, seed_obstacles, o.gripper, o.check, &centre_of_mass_);
-  };
-  // Approaches: the inward normal, and straight down a family's axis at upward-facing sites (a
-  // bevelled rim or a rounded shoulder is gripped from above, not along its tilted normal).
-  const double down_cos = std::cos(60.0 * kPi / 180.0);
-  for (const Site& s : slice) {
-    std::vector<Vec3> approaches{-s.normal};
-    if ((rotational || linear) && s.normal.dot(frame.u) > down_cos && s.normal.dot(frame.u) < 0.999)
-      approaches.push_back(-frame.u);
-    for (const Vec3& a : approaches) {
-      // Closing directions start from the shape's own: radial about a rotational axis (a wall's
-      // rim needs a radial closing within the friction cone's 26.6°), along a linear one, else up.
-      Vec3 hint = Vec3::UnitZ();
-      if (rotational) {
-        const Vec3 radial = s.point - frame.o - (s.point - frame.o).dot(frame.u) * frame.u;
-        if (radial.norm() > 1e-4) hint = radial.normalized();
-      } else if (linear) {
-        hint = frame.u;
-      }
-      const Vec3 e1 = perpendicular(a, hint), e2 = a.cross(e1);
-      // The middle of the material under the site: its first exit along the approach, halved.
-      std::vector<double> depths = o.depths;
-      for (const LineCrossing& c : object_.crossings(s.point, a, 1e-6, object_.bounds().extents().norm()))
-        if (c.normal.dot(a) > 0.0) {
-          depths.push_back(0.5 * c.t);
-          break;
-        }
-      for (int k = 0; k < o.closing_directions; ++k) {
-        const double angle = kPi * k / o.closing_directions;
-        for (double depth : depths) {
-          Grasp g;
-          g.approach = a;
-          g.closing = std::cos(angle) * e1 + std::sin(angle) * e2;
-          g.centre = s.point + depth * a;
-          ++plan.candidates;
-          Verdict v = geometric(g);
-          if (v == Verdict::ok && (rotational || linear)) {
-            // Move to the family's reference member and check it there.
-            double phi = 0.0, alpha = 0.0;
-            if (rotational) {
-              const Vec3 radial = g.centre - frame.o;
-              const double r = frame.radius_of(g.centre);
-              const Vec3 dir = r > 0.005 ? radial : (std::abs(g.approach.dot(frame.u)) < 0.99 ? g.approach : g.closing);
-              phi = frame.phi_of(dir);
-            } else if (std::abs(g.approach.dot(frame.u)) < cap_cos) {
-              alpha = (g.centre - frame.o).dot(frame.u) - alpha_mid;
-            }
-            if (phi != 0.0 || alpha != 0.0) {
-              g = transform_grasp(g, frame, -phi, -alpha);
-              v = geometric(g);
-            }
-          } else if (v == Verdict::ok && arm_ && !arm_->reachable(g)) {
-            v = Verdict::no_ik;
-          }
-          if (v != Verdict::ok) {
-            ++plan.rejected[std::size_t(v)];
-            continue;
-          }
-          bool duplicate = false;
-          for (const Grasp& other : plan.seeds) duplicate = duplicate || same_grasp(g, other, o);
-          if (duplicate) continue;
-          g.family = int(plan.seeds.size());
-          plan.seeds.push_back(g);
-        }
-      }
-    }
-  }
+  const bool has_family = family.kind != GraspFamily::Kind::none;
+  const SeedContext c(family, options_, object_, has_family ? none : obstacles_, &centre_of_mass_, arm_);
 
-  // 3. Families: every member checked, IK included.
-  if (!rotational && !linear) {
+  // 1. Approach sites; 2. candidates at each; 3. the valid ones, deduplicated, are the seeds.
+  for (const Site& site : approach_sites(mesh_, c, rng))
+    for (Grasp& g : site_candidates(site, c)) {
+      ++plan.candidates;
+      const Verdict v = check_seed(g, c);
+      if (v != Verdict::ok) {
+        ++plan.rejected[std::size_t(v)];
+        continue;
+      }
+      add_seed(g, options_, plan);
+    }
+
+  // 4. Families: every member checked, IK included.
+  if (!has_family) {
     plan.grasps = plan.seeds;
   } else {
-    const int around = int(std::lround(2.0 * kPi / o.delta_phi));
-    for (const Grasp& seed : plan.seeds) {
-      std::vector<std::pair<double, double>> members;  // (φ, α)
-      if (rotational) {
-        for (int k = 0; k < around; ++k) members.emplace_back(k * o.delta_phi, 0.0);
-      } else if (std::abs(seed.approach.dot(frame.u)) >= cap_cos) {
-        members.emplace_back(0.0, 0.0);  // an end-cap grasp: moving along the axis leaves the cap
-      } else {
-        const int lo = int(std::ceil((family.alpha_min - alpha_mid) / o.delta_alpha - 1e-9));
-        const int hi = int(std::floor((family.alpha_max - alpha_mid) / o.delta_alpha + 1e-9));
-        for (int k = lo; k <= hi; ++k) members.emplace_back(0.0, k * o.delta_alpha);
-      }
-      for (const auto& [phi, alpha] : members) {
+    for (const Grasp& seed : plan.seeds)
+      for (const auto& [phi, alpha] : family_members(seed, family, options_)) {
         Grasp g;
         ++plan.candidates;
         const Verdict v = member(seed, family, phi, alpha, g);
@@ -236,7 +290,6 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
         }
         plan.grasps.push_back(g);
       }
-    }
   }
   plan.plan_ms = clock.elapsed_ms();
   return plan;

@@ -33,9 +33,9 @@ bool convex_polygon(const std::vector<Vec2>& p) {
   return sign != 0;
 }
 
-}  // namespace
-
-std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int segments) {
+/// The profile's distinct vertex heights, ascending (the slabs' boundaries).
+/// \throws std::invalid_argument for a profile too short, with r < 0 or not finite, or segments < 3.
+std::vector<double> slab_heights(const std::vector<Vec2>& profile, int segments) {
   if (profile.size() < 3 || segments < 3)
     throw std::invalid_argument("revolved_pieces: need >= 3 profile points and >= 3 segments");
   std::vector<double> heights;
@@ -46,43 +46,107 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
   std::sort(heights.begin(), heights.end());
   heights.erase(std::unique(heights.begin(), heights.end(), [](double a, double b) { return std::abs(a - b) < 1e-12; }),
                 heights.end());
-  std::vector<ConvexPiece> pieces;
-  auto ring = [&](ConvexPiece& piece, double r, double z) {
-    if (r < 1e-9) {
-      piece.vertices.emplace_back(0.0, 0.0, z);
-      return;
-    }
-    for (int j = 0; j < segments; ++j) {
-      const double a = 2.0 * kPi * j / segments;
-      piece.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
-    }
-  };
-  // The solid on the axis is kept as runs of consecutive slabs whose outer radius is concave in z
-  // (a convex solid: one piece, the hull of its rings): a spheroid is one piece, not dozens of
-  // slivers. `run` holds the (r, z) of the current run's rings.
+  return heights;
+}
+
+/// Appends the ring of radius r at height z: `segments` points on the meridians, or the axis point.
+void add_ring(ConvexPiece& piece, double r, double z, int segments) {
+  if (r < 1e-9) {
+    piece.vertices.emplace_back(0.0, 0.0, z);
+    return;
+  }
+  for (int j = 0; j < segments; ++j) {
+    const double a = 2.0 * kPi * j / segments;
+    piece.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
+  }
+}
+
+/// A profile edge crossing a slab's middle: its r there and at the slab's bottom and top.
+struct Crossing {
+  double r_mid, r_a, r_b;
+};
+
+/// The edges crossing the middle of slab [za, zb], by their r there: consecutive pairs bound the
+/// region (inner, outer).
+std::vector<Crossing> slab_crossings(const std::vector<Vec2>& profile, double za, double zb) {
+  const double zm = 0.5 * (za + zb);
+  std::vector<Crossing> crossings;
+  for (std::size_t i = 0; i < profile.size(); ++i) {
+    const Vec2& a = profile[i];
+    const Vec2& b = profile[(i + 1) % profile.size()];
+    if ((a.y() - zm) * (b.y() - zm) >= 0.0) continue;
+    crossings.push_back({r_at(a, b, zm), r_at(a, b, za), r_at(a, b, zb)});
+  }
+  std::sort(crossings.begin(), crossings.end(), [](const Crossing& x, const Crossing& y) { return x.r_mid < y.r_mid; });
+  return crossings;
+}
+
+/// The solid on the axis as runs of consecutive slabs whose outer radius is concave in z (a
+/// convex solid: one piece, the hull of its rings): a spheroid is one piece, not dozens of
+/// slivers. `run` holds the (r, z) of the current run's rings.
+struct AxisRuns {
+  int segments;
+  std::vector<ConvexPiece>& pieces;
   std::vector<Vec2> run;
-  auto flush = [&]() {
+
+  /// Ends the current run as a piece (when it has two rings and 4 vertices).
+  void flush() {
     if (run.size() >= 2) {
       ConvexPiece p;
-      for (const Vec2& q : run) ring(p, q.x(), q.y());
+      for (const Vec2& q : run) add_ring(p, q.x(), q.y(), segments);
       if (p.vertices.size() >= 4) pieces.push_back(std::move(p));
     }
     run.clear();
-  };
-  for (std::size_t k = 0; k + 1 < heights.size(); ++k) {
-    const double za = heights[k], zb = heights[k + 1], zm = 0.5 * (za + zb);
-    // Edges crossing the slab's middle, by their r there: consecutive pairs bound the region.
-    struct Crossing {
-      double r_mid, r_a, r_b;
-    };
-    std::vector<Crossing> crossings;
-    for (std::size_t i = 0; i < profile.size(); ++i) {
-      const Vec2& a = profile[i];
-      const Vec2& b = profile[(i + 1) % profile.size()];
-      if ((a.y() - zm) * (b.y() - zm) >= 0.0) continue;
-      crossings.push_back({r_at(a, b, zm), r_at(a, b, za), r_at(a, b, zb)});
+  }
+  /// Adds the on-axis slab from (r_a, za) to (r_b, zb): it continues the run where the outer
+  /// radius stays concave, else it starts a new one.
+  void add(const Vec2& a, const Vec2& b) {
+    const bool continues = run.size() >= 2 && std::abs(run.back().y() - a.y()) < 1e-12 &&
+                           std::abs(run.back().x() - a.x()) < 1e-9;
+    if (continues) {
+      const Vec2 p0 = run[run.size() - 2], p1 = run.back();
+      const double slope_before = (p1.x() - p0.x()) / (p1.y() - p0.y()), slope_after = (b.x() - a.x()) / (b.y() - a.y());
+      if (slope_after <= slope_before + 1e-9) {
+        run.push_back(b);
+        return;
+      }
     }
-    std::sort(crossings.begin(), crossings.end(), [](const Crossing& x, const Crossing& y) { return x.r_mid < y.r_mid; });
+    flush();
+    run = {a, b};
+  }
+};
+
+/// The `segments` annular wedges of an off-axis interval [in, out] of slab [za, zb], each the hull
+/// of its 8 corners.
+void add_wedges(double in_a, double in_b, const Crossing& out, double za, double zb, int segments,
+                std::vector<ConvexPiece>& pieces) {
+  for (int j = 0; j < segments; ++j) {
+    ConvexPiece p;
+    for (int side : {j, (j + 1) % segments}) {
+      const double a = 2.0 * kPi * side / segments, ca = std::cos(a), sa = std::sin(a);
+      for (const auto& [r, z] : {std::pair<double, double>{in_a, za}, {out.r_a, za}, {in_b, zb}, {out.r_b, zb}})
+        p.vertices.emplace_back(r * ca, r * sa, z);
+    }
+    pieces.push_back(std::move(p));
+  }
+}
+
+/// Whether a piece is thinner than kMinThickness in z (a lid's rim: it would be flat).
+bool flat_piece(const ConvexPiece& p) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& v : p.vertices) lo = std::min(lo, v.z()), hi = std::max(hi, v.z());
+  return hi - lo < kMinThickness;
+}
+
+}  // namespace
+
+std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int segments) {
+  const std::vector<double> heights = slab_heights(profile, segments);
+  std::vector<ConvexPiece> pieces;
+  AxisRuns axis{segments, pieces, {}};
+  for (std::size_t k = 0; k + 1 < heights.size(); ++k) {
+    const double za = heights[k], zb = heights[k + 1];
+    const std::vector<Crossing> crossings = slab_crossings(profile, za, zb);
     bool on_axis = false;
     for (std::size_t c = 0; c + 1 < crossings.size(); c += 2) {
       const Crossing& in = crossings[c];
@@ -90,45 +154,19 @@ std::vector<ConvexPiece> revolved_pieces(const std::vector<Vec2>& profile, int s
       const double in_a = std::max(0.0, in.r_a), in_b = std::max(0.0, in.r_b);
       if (in_a < 1e-9 && in_b < 1e-9) {  // on the axis: continue the convex run, or start one
         on_axis = true;
-        const Vec2 a(out.r_a, za), b(out.r_b, zb);
-        const bool continues = run.size() >= 2 && std::abs(run.back().y() - za) < 1e-12 &&
-                               std::abs(run.back().x() - a.x()) < 1e-9;
-        if (continues) {
-          const Vec2 p0 = run[run.size() - 2], p1 = run.back();
-          const double slope_before = (p1.x() - p0.x()) / (p1.y() - p0.y()), slope_after = (b.x() - a.x()) / (b.y() - a.y());
-          if (slope_after <= slope_before + 1e-9) {
-            run.push_back(b);
-            continue;
-          }
-        }
-        flush();
-        run = {a, b};
+        axis.add(Vec2(out.r_a, za), Vec2(out.r_b, zb));
         continue;
       }
       if (zb - za < kMinThickness) continue;  // a wall sliver thinner than a wedge can be
-      for (int j = 0; j < segments; ++j) {  // off the axis: annular wedges between meridians
-        ConvexPiece p;
-        for (int side : {j, (j + 1) % segments}) {
-          const double a = 2.0 * kPi * side / segments, ca = std::cos(a), sa = std::sin(a);
-          for (const auto& [r, z] : {std::pair<double, double>{in_a, za}, {out.r_a, za}, {in_b, zb}, {out.r_b, zb}})
-            p.vertices.emplace_back(r * ca, r * sa, z);
-        }
-        pieces.push_back(std::move(p));
-      }
+      add_wedges(in_a, in_b, out, za, zb, segments, pieces);  // off the axis: between meridians
     }
-    if (!on_axis) flush();
+    if (!on_axis) axis.flush();
   }
-  flush();
-  // A run thinner than kMinThickness (a lid's rim) would be flat: dropped.
-  pieces.erase(std::remove_if(pieces.begin(), pieces.end(),
-                              [](const ConvexPiece& p) {
-                                double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-                                for (const Vec3& v : p.vertices) lo = std::min(lo, v.z()), hi = std::max(hi, v.z());
-                                return hi - lo < kMinThickness;
-                              }),
-               pieces.end());
+  axis.flush();
+  pieces.erase(std::remove_if(pieces.begin(), pieces.end(), flat_piece), pieces.end());
   return pieces;
 }
+
 
 namespace {
 

@@ -264,15 +264,233 @@ std::vector<std::vector<std::array<Vec3, 3>>> hull_faces(const std::vector<Conve
   return out;
 }
 
-TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,
-                            double opening, const PhysicsOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+/// \throws std::invalid_argument for an unusable object, obstacle, grasp pose or opening.
+void check_trial(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp, double opening) {
   check_body(scene.object, "the object", true);
   for (std::size_t j = 0; j < scene.obstacles.size(); ++j) check_body(scene.obstacles[j], fmt::format("obstacle {}", j), false);
   check_finite(world_T_tcp, "the grasp pose");
   if (!(opening > 0.0 && opening <= g.max_aperture + 1e-12))
     throw std::invalid_argument(fmt::format("simulate_grasp: opening {} m outside (0, {}]", opening, g.max_aperture));
+}
 
+/// One trial's compiled scene: MuJoCo's model and data, the ids the trial drives and reads, the
+/// hand's targets, and what the hand has hit so far.
+struct GraspSim {
+  ModelPtr m;
+  std::unique_ptr<mjData, DataDeleter> d;
+  const PhysicsOptions* o = nullptr;
+  double opening = 0.0;  // m, the jaws' opening at the start
+  int object = -1, hand = -1, table = -1, tcp = -1;
+  int act_hand[3], act_finger[2], jnt_finger[2], pad[2];
+  double sag = 0.0;  // m the hand's z target is raised by: its weight held by its z slide
+  Vec3 hand_target = Vec3::Zero();  // displacement of the hand from its start, world frame
+  double finger_target = 0.0;
+  bool hit_table = false, hit_clutter = false;
+
+  bool is_hand(int geom) const {
+    for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])
+      if (b == hand) return true;
+    return false;
+  }
+  bool is_object(int geom) const { return m->geom_bodyid[geom] == object; }
+  /// Records the hand's contacts with the table and the clutter.
+  void scan_contacts() {
+    for (int c = 0; c < d->ncon; ++c) {
+      const int a = d->contact[c].geom1, b = d->contact[c].geom2;
+      for (const auto& [h, other] : {std::pair<int, int>{a, b}, std::pair<int, int>{b, a}}) {
+        if (!is_hand(h) || is_hand(other)) continue;
+        if (other == table) hit_table = true;
+        else if (!is_object(other)) hit_clutter = true;
+      }
+    }
+  }
+  /// Whether finger f's pad or the finger itself touches the object.
+  bool finger_touches(int f) const {
+    const int finger = m->geom_bodyid[pad[f]];
+    for (int c = 0; c < d->ncon; ++c) {
+      const int a = d->contact[c].geom1, b = d->contact[c].geom2;
+      if ((m->geom_bodyid[a] == finger && is_object(b)) || (m->geom_bodyid[b] == finger && is_object(a))) return true;
+    }
+    return false;
+  }
+  Vec3 object_position() const { return Vec3(d->xpos[3 * object], d->xpos[3 * object + 1], d->xpos[3 * object + 2]); }
+  /// The object frame's z axis in the world (xmat row-major).
+  Vec3 object_up() const {
+    const mjtNum* R = d->xmat + 9 * object;
+    return Vec3(R[2], R[5], R[8]);
+  }
+  Pose pose_of(int body) const {
+    Pose T = Pose::Identity();
+    const mjtNum* R = d->xmat + 9 * body;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) T.linear()(r, c) = R[3 * r + c];
+    T.translation() = Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+    return T;
+  }
+  /// Appends the scene after a stage to the outcome's frames.
+  void record(TrialOutcome& out) const {
+    out.frames.push_back({pose_of(object), pose_of(tcp),
+                          opening - d->qpos[m->jnt_qposadr[jnt_finger[0]]] - d->qpos[m->jnt_qposadr[jnt_finger[1]]]});
+  }
+  /// One time step toward the current targets; `watch_hand`: then records what the hand hits.
+  void step(bool watch_hand) {
+    for (int k = 0; k < 3; ++k) d->ctrl[act_hand[k]] = hand_target[k] + (k == 2 ? sag : 0.0);
+    for (int f = 0; f < 2; ++f) d->ctrl[act_finger[f]] = finger_target;
+    mj_step(m.get(), d.get());
+    if (watch_hand) scan_contacts();
+  }
+  void run_for(double seconds, bool watch_hand) {
+    const int n = int(std::ceil(seconds / o->timestep - 1e-9));
+    for (int i = 0; i < n; ++i) step(watch_hand);
+  }
+};
+
+/// Scene build: the MJCF compiled, the object's mass set (uniform density, so mass and inertia
+/// scale together), the simulation data allocated and the ids looked up.
+GraspSim build_scene(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,
+                     double opening, const PhysicsOptions& o) {
+  GraspSim s;
+  s.m = load_model(scene_mjcf(scene, g, world_T_tcp, opening, o), "the scene");
+  mjModel* m = s.m.get();
+  s.o = &o;
+  s.opening = opening;
+  s.object = mj_name2id(m, mjOBJ_BODY, "object");
+  const double scale = scene.object.mass / m->body_mass[s.object];
+  m->body_mass[s.object] *= scale;
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * s.object + k] *= scale;
+  s.d.reset(mj_makeData(m));
+  if (!s.d) throw MujocoError("MuJoCo: cannot allocate the simulation data");
+  s.hand = mj_name2id(m, mjOBJ_BODY, "hand");
+  s.table = mj_name2id(m, mjOBJ_GEOM, "table");
+  for (int k = 0; k < 3; ++k) s.act_hand[k] = mj_name2id(m, mjOBJ_ACTUATOR, (std::string("hand_") + "xyz"[k]).c_str());
+  for (int f = 0; f < 2; ++f) {
+    const std::string name = "finger_" + std::to_string(f);
+    s.act_finger[f] = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+    s.jnt_finger[f] = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    s.pad[f] = mj_name2id(m, mjOBJ_GEOM, ("pad_" + std::to_string(f)).c_str());
+  }
+  s.sag = m->body_subtreemass[s.hand] * kGravity / o.hand_stiffness;
+  s.tcp = mj_name2id(m, mjOBJ_BODY, "tcp");
+  return s;
+}
+
+/// The object's pose after settling, which the later stages are measured from.
+struct Rest {
+  Vec3 position, up;
+};
+
+/// Stage 1: the object settles on the table, the hand waiting at the pre-grasp pose.
+Rest settle(GraspSim& s, TrialOutcome& out) {
+  s.run_for(s.o->settle_time, false);
+  const Rest rest{s.object_position(), s.object_up()};
+  s.record(out);
+  return rest;
+}
+
+/// Stage 2: the approach along the TCP's z at approach_speed, then 0.05 s to come to rest.
+/// \return the object's tilt by then, deg.
+double approach(GraspSim& s, const Pose& world_T_tcp, const Rest& rest, TrialOutcome& out) {
+  const PhysicsOptions& o = *s.o;
+  const Vec3 approach = world_T_tcp.linear().col(2);
+  const int approach_steps = int(std::ceil(o.pregrasp_distance / (o.approach_speed * o.timestep)));
+  for (int i = 1; i <= approach_steps; ++i) {
+    s.hand_target = approach * std::min(o.pregrasp_distance, o.approach_speed * o.timestep * i);
+    s.step(true);
+  }
+  s.run_for(0.05, true);
+  const Vec3 approached = s.object_position();
+  s.record(out);
+  out.approach_displacement = (approached - rest.position).norm();
+  return std::acos(std::clamp(s.object_up().dot(rest.up), -1.0, 1.0)) * 180.0 / kPi;
+}
+
+/// Stage 3: the jaws close until both fingers stall (for at least the stall time) or the timeout.
+/// \return whether both fingers touch the object then.
+bool close_gripper(GraspSim& s, TrialOutcome& out) {
+  const PhysicsOptions& o = *s.o;
+  s.finger_target = 0.5 * s.opening + 0.04;
+  double slow = 0.0, closing = 0.0;
+  while (closing < o.close_timeout) {
+    s.step(true);
+    closing += o.timestep;
+    const bool still = std::abs(s.d->qvel[s.m->jnt_dofadr[s.jnt_finger[0]]]) < o.stall_speed &&
+                       std::abs(s.d->qvel[s.m->jnt_dofadr[s.jnt_finger[1]]]) < o.stall_speed;
+    slow = still ? slow + o.timestep : 0.0;
+    if (slow >= o.stall_time) break;
+  }
+  s.record(out);
+  out.closed_width = out.frames.back().opening;
+  return s.finger_touches(0) && s.finger_touches(1);
+}
+
+/// Stages 4 and 5: the lift along world z on the trapezoidal profile, then the hold; the final
+/// rise and tilt go into `out`. \return the rise at the end of the lift, m.
+double lift_and_hold(GraspSim& s, const Rest& rest, TrialOutcome& out) {
+  const PhysicsOptions& o = *s.o;
+  const Vec3 lift_from = s.hand_target;
+  const double lift_duration = trapezoid_duration(o.lift_height, o.lift_speed, o.lift_acceleration);
+  const int lift_steps = int(std::ceil(lift_duration / o.timestep - 1e-9));
+  for (int i = 1; i <= lift_steps; ++i) {
+    const double t = std::min(lift_duration, o.timestep * i);
+    s.hand_target = lift_from + Vec3(0, 0, trapezoid_position(t, o.lift_height, o.lift_speed, o.lift_acceleration));
+    s.step(false);
+  }
+  const double rise_lifted = s.object_position().z() - rest.position.z();
+  s.record(out);
+  s.run_for(o.hold_time, false);
+  s.record(out);
+  out.rise = s.object_position().z() - rest.position.z();
+  out.tilt_deg = std::acos(std::clamp(s.object_up().dot(rest.up), -1.0, 1.0)) * 180.0 / kPi;
+  out.simulated_s = s.d->time;
+  return rise_lifted;
+}
+
+/// What the stages saw, for the verdict.
+struct Observed {
+  double approach_tilt_deg = 0.0;  ///< the object's tilt after the approach
+  bool touching_closed = false;    ///< both fingers on the object once closed
+  bool hit_table = false;          ///< the hand touched the table before the lift
+  bool hit_before_lift = false;    ///< ... the table or clutter
+  double rise_lifted = 0.0;        ///< m, the object's rise at the end of the lift
+  bool touching = false;           ///< both fingers on the object at the end
+};
+
+/// Appends MuJoCo's counted warnings of the run (contact or constraint buffers full, bad state,
+/// bad inertia) to `warnings`, unless a warning is already there.
+void add_mujoco_warnings(const mjData& d, std::string& warnings) {
+  for (int w : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL, mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_INERTIA})
+    if (d.warning[w].number > 0 && warnings.find("warning") == std::string::npos)
+      warnings += fmt::format("{}MuJoCo warning {} ({} times)", warnings.empty() ? "" : "; ", w, d.warning[w].number);
+}
+
+/// The verdict: void on a warning, success when lifted and held by both fingers, else the first
+/// stage that explains the failure.
+void judge(const Observed& seen, const std::string& warnings, const PhysicsOptions& o, TrialOutcome& out) {
+  if (!warnings.empty()) {
+    out.failure = "simulation: " + warnings;
+  } else if (out.rise >= o.success_rise && seen.touching) {
+    out.success = true;
+  } else if (seen.hit_before_lift) {
+    out.failure = seen.hit_table ? "the hand hit the table" : "the hand hit clutter";
+  } else if (out.approach_displacement > o.approach_displacement_max || seen.approach_tilt_deg > o.approach_tilt_max_deg) {
+    out.failure = "pushed or knocked over while approaching";
+  } else if (!seen.touching_closed) {
+    out.failure = "a finger missed the object";
+  } else if (seen.rise_lifted < o.success_rise) {
+    out.failure = "slipped while lifting";
+  } else {
+    out.failure = "dropped while holding";
+  }
+}
+
+}  // namespace
+
+TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeometry& g, const Pose& world_T_tcp,
+                            double opening, const PhysicsOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  check_trial(scene, g, world_T_tcp, opening);
   TrialOutcome out;
   std::string warnings;
   t_warnings = &warnings;
@@ -280,150 +498,17 @@ TrialOutcome simulate_grasp(const PhysicsScene& scene, const grasp::GripperGeome
     ~Reset() { t_warnings = nullptr; }
   } reset;
   try {
-    const ModelPtr m = load_model(scene_mjcf(scene, g, world_T_tcp, opening, o), "the scene");
-    // The object's mass: uniform density, so mass and inertia scale together.
-    const int object = mj_name2id(m.get(), mjOBJ_BODY, "object");
-    const double scale = scene.object.mass / m->body_mass[object];
-    m->body_mass[object] *= scale;
-    for (int k = 0; k < 3; ++k) m->body_inertia[3 * object + k] *= scale;
-    std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
-    if (!d) throw MujocoError("MuJoCo: cannot allocate the simulation data");
-
-    const int hand = mj_name2id(m.get(), mjOBJ_BODY, "hand");
-    const int table = mj_name2id(m.get(), mjOBJ_GEOM, "table");
-    int act_hand[3], act_finger[2], jnt_finger[2], pad[2];
-    for (int k = 0; k < 3; ++k) act_hand[k] = mj_name2id(m.get(), mjOBJ_ACTUATOR, (std::string("hand_") + "xyz"[k]).c_str());
-    for (int f = 0; f < 2; ++f) {
-      const std::string name = "finger_" + std::to_string(f);
-      act_finger[f] = mj_name2id(m.get(), mjOBJ_ACTUATOR, name.c_str());
-      jnt_finger[f] = mj_name2id(m.get(), mjOBJ_JOINT, name.c_str());
-      pad[f] = mj_name2id(m.get(), mjOBJ_GEOM, ("pad_" + std::to_string(f)).c_str());
-    }
-    // The hand's weight held by its z slide: its target is raised by the static sag.
-    const double sag = m->body_subtreemass[hand] * kGravity / o.hand_stiffness;
-    auto is_hand = [&](int geom) {
-      for (int b = m->geom_bodyid[geom]; b > 0; b = m->body_parentid[b])
-        if (b == hand) return true;
-      return false;
-    };
-    auto is_object = [&](int geom) { return m->geom_bodyid[geom] == object; };
-    bool hit_table = false, hit_clutter = false;
-    auto scan_contacts = [&]() {
-      for (int c = 0; c < d->ncon; ++c) {
-        const int a = d->contact[c].geom1, b = d->contact[c].geom2;
-        for (const auto& [h, other] : {std::pair<int, int>{a, b}, std::pair<int, int>{b, a}}) {
-          if (!is_hand(h) || is_hand(other)) continue;
-          if (other == table) hit_table = true;
-          else if (!is_object(other)) hit_clutter = true;
-        }
-      }
-    };
-    auto finger_touches = [&](int f) {  // the pad or the finger itself on the object
-      const int finger = m->geom_bodyid[pad[f]];
-      for (int c = 0; c < d->ncon; ++c) {
-        const int a = d->contact[c].geom1, b = d->contact[c].geom2;
-        if ((m->geom_bodyid[a] == finger && is_object(b)) || (m->geom_bodyid[b] == finger && is_object(a))) return true;
-      }
-      return false;
-    };
-    auto object_position = [&]() { return Vec3(d->xpos[3 * object], d->xpos[3 * object + 1], d->xpos[3 * object + 2]); };
-    const int tcp = mj_name2id(m.get(), mjOBJ_BODY, "tcp");
-    auto pose_of = [&](int body) {
-      Pose T = Pose::Identity();
-      const mjtNum* R = d->xmat + 9 * body;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) T.linear()(r, c) = R[3 * r + c];
-      T.translation() = Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
-      return T;
-    };
-    auto record = [&]() {
-      out.frames.push_back({pose_of(object), pose_of(tcp),
-                            opening - d->qpos[m->jnt_qposadr[jnt_finger[0]]] - d->qpos[m->jnt_qposadr[jnt_finger[1]]]});
-    };
-    auto object_up = [&]() {  // the object frame's z axis in the world (xmat row-major)
-      const mjtNum* R = d->xmat + 9 * object;
-      return Vec3(R[2], R[5], R[8]);
-    };
-    Vec3 hand_target = Vec3::Zero();  // displacement of the hand from its start, world frame
-    double finger_target = 0.0;
-    auto step = [&](bool watch_hand) {
-      for (int k = 0; k < 3; ++k) d->ctrl[act_hand[k]] = hand_target[k] + (k == 2 ? sag : 0.0);
-      for (int f = 0; f < 2; ++f) d->ctrl[act_finger[f]] = finger_target;
-      mj_step(m.get(), d.get());
-      if (watch_hand) scan_contacts();
-    };
-    auto run_for = [&](double seconds, bool watch_hand) {
-      const int n = int(std::ceil(seconds / o.timestep - 1e-9));
-      for (int i = 0; i < n; ++i) step(watch_hand);
-    };
-
-    // 1. Settle.
-    run_for(o.settle_time, false);
-    const Vec3 settled = object_position(), settled_up = object_up();
-    record();
-    // 2. Approach along z of the TCP at approach_speed, then 0.05 s to come to rest.
-    const Vec3 approach = world_T_tcp.linear().col(2);
-    const int approach_steps = int(std::ceil(o.pregrasp_distance / (o.approach_speed * o.timestep)));
-    for (int i = 1; i <= approach_steps; ++i) {
-      hand_target = approach * std::min(o.pregrasp_distance, o.approach_speed * o.timestep * i);
-      step(true);
-    }
-    run_for(0.05, true);
-    const Vec3 approached = object_position();
-    record();
-    out.approach_displacement = (approached - settled).norm();
-    const double approach_tilt = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / kPi;
-    // 3. Close until both fingers stall (after at least the stall time) or the timeout.
-    finger_target = 0.5 * opening + 0.04;
-    double slow = 0.0, closing = 0.0;
-    while (closing < o.close_timeout) {
-      step(true);
-      closing += o.timestep;
-      const bool still = std::abs(d->qvel[m->jnt_dofadr[jnt_finger[0]]]) < o.stall_speed &&
-                         std::abs(d->qvel[m->jnt_dofadr[jnt_finger[1]]]) < o.stall_speed;
-      slow = still ? slow + o.timestep : 0.0;
-      if (slow >= o.stall_time) break;
-    }
-    record();
-    out.closed_width = out.frames.back().opening;
-    const bool touching_closed = finger_touches(0) && finger_touches(1);
-    const bool hit_before_lift = hit_table || hit_clutter;
-    // 4. Lift along world z, 5. hold.
-    const Vec3 lift_from = hand_target;
-    const double lift_duration = trapezoid_duration(o.lift_height, o.lift_speed, o.lift_acceleration);
-    const int lift_steps = int(std::ceil(lift_duration / o.timestep - 1e-9));
-    for (int i = 1; i <= lift_steps; ++i) {
-      const double t = std::min(lift_duration, o.timestep * i);
-      hand_target = lift_from + Vec3(0, 0, trapezoid_position(t, o.lift_height, o.lift_speed, o.lift_acceleration));
-      step(false);
-    }
-    const double rise_lifted = object_position().z() - settled.z();
-    record();
-    run_for(o.hold_time, false);
-    record();
-    out.rise = object_position().z() - settled.z();
-    out.tilt_deg = std::acos(std::clamp(object_up().dot(settled_up), -1.0, 1.0)) * 180.0 / kPi;
-    out.simulated_s = d->time;
-    const bool touching = finger_touches(0) && finger_touches(1);
-
-    for (int w : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL, mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_INERTIA})
-      if (d->warning[w].number > 0 && warnings.find("warning") == std::string::npos)
-        warnings += fmt::format("{}MuJoCo warning {} ({} times)", warnings.empty() ? "" : "; ", w, d->warning[w].number);
-    if (!warnings.empty()) {
-      out.failure = "simulation: " + warnings;
-    } else if (out.rise >= o.success_rise && touching) {
-      out.success = true;
-    } else if (hit_before_lift) {
-      out.failure = hit_table ? "the hand hit the table" : "the hand hit clutter";
-    } else if (out.approach_displacement > o.approach_displacement_max || approach_tilt > o.approach_tilt_max_deg) {
-      out.failure = "pushed or knocked over while approaching";
-    } else if (!touching_closed) {
-      out.failure = "a finger missed the object";
-    } else if (rise_lifted < o.success_rise) {
-      out.failure = "slipped while lifting";
-    } else {
-      out.failure = "dropped while holding";
-    }
+    GraspSim s = build_scene(scene, g, world_T_tcp, opening, o);
+    const Rest rest = settle(s, out);
+    Observed seen;
+    seen.approach_tilt_deg = approach(s, world_T_tcp, rest, out);
+    seen.touching_closed = close_gripper(s, out);
+    seen.hit_table = s.hit_table;
+    seen.hit_before_lift = s.hit_table || s.hit_clutter;
+    seen.rise_lifted = lift_and_hold(s, rest, out);
+    seen.touching = s.finger_touches(0) && s.finger_touches(1);
+    add_mujoco_warnings(*s.d, warnings);
+    judge(seen, warnings, o, out);
   } catch (const MujocoError& e) {
     out.success = false;
     out.failure = std::string("simulation: ") + e.what();

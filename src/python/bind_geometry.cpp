@@ -37,9 +37,8 @@ std::shared_ptr<PyMesh> mesh_from_arrays(const py::handle& vertices, const py::h
   return out;
 }
 
-}  // namespace
-
-void bind_geometry(py::module_& m) {
+/// Mesh: a triangle mesh as numpy views, its measures and transformed copies.
+void bind_mesh(py::module_& m) {
   py::class_<PyMesh, std::shared_ptr<PyMesh>>(m, "Mesh", R"doc(
 A triangle mesh: vertices in metres (float64, N x 3) and faces (int32, M x 3, counter-clockwise seen
 from outside: outward normals by the right-hand rule), as Open3D's TriangleMesh holds them.
@@ -86,7 +85,10 @@ centred in x-y); a completion's mesh is in its View's frame (the world frame of 
       })
       .def_property_readonly("_vertices_address", [](const PyMesh& self) { return address(self.mesh->vertices.data()); })
       .def_property_readonly("_faces_address", [](const PyMesh& self) { return address(self.mesh->faces.data()); });
+}
 
+/// View: one object seen from one sensor (cloud, viewpoint, table, image and mask) as numpy views.
+void bind_view(py::module_& m) {
   py::class_<PyView, std::shared_ptr<PyView>>(m, "View", R"doc(
 One object seen from one sensor (docs/CONVENTIONS.md §4): its points with normals toward the
 viewpoint, the viewpoint, the supporting table as perceived, and for a simulated frame the depth
@@ -133,7 +135,10 @@ cloud). Arrays are read-only views of the C++ View (no copy).
                (self.view->has_image() ? ", with image>" : ">");
       })
       .def_property_readonly("_points_address", [](const PyView& self) { return address(self.view->cloud.points.data()); });
+}
 
+/// load_mesh: a mesh file imported and normalized as bench loads it.
+void bind_load_mesh(py::module_& m) {
   m.def("load_mesh", [](const std::filesystem::path& path, const std::string& units, const std::string& up,
                         const std::optional<std::string>& name) {
     io::MeshImportOptions options;
@@ -163,7 +168,10 @@ units: 'auto' | 'mm' | 'cm' | 'm'. up: 'auto' (y for glTF/Collada, z otherwise) 
 name: the object's full name for stream keys (default 'file/STEM', as a config object {name: STEM, mesh: PATH}).
 Raises InputError with bench's message for a missing, malformed or absurd file.
 )doc");
+}
 
+/// read_cloud, write_cloud_ply, read_depth: clouds and depth images through bench's readers and writer.
+void bind_cloud_io(py::module_& m) {
   m.def("read_cloud", [](const std::filesystem::path& path, const std::string& units, const py::object& viewpoint) {
     io::CloudUnits u;
     u.automatic = units == "auto";
@@ -204,6 +212,15 @@ the unit that puts the cloud 0.5-4 m from `viewpoint`, in file units). InputErro
     }
     return borrowed_image(*image, image);
   }, py::arg("path"), "A depth image (16-bit PNG in mm, or float TIFF in m) as H x W float32 metres, 0 = no return.");
+}
+
+}  // namespace
+
+void bind_geometry(py::module_& m) {
+  bind_mesh(m);
+  bind_view(m);
+  bind_load_mesh(m);
+  bind_cloud_io(m);
 }
 
 }  // namespace symgrasp::python

@@ -295,9 +295,8 @@ py::dict metrics(const py::object& completion_or_points, const PyMesh& truth, co
   return d;
 }
 
-}  // namespace
-
-void bind_pipeline(py::module_& m) {
+/// Completion: the outcome of complete() as Python values and numpy views.
+void bind_completion(py::module_& m) {
   py::class_<PyCompletion>(m, "Completion", R"doc(
 The outcome of complete(): what `bench complete` writes (completed.ply, mesh.ply, parameters.json)
 as Python values. A cloud the method could not complete is a Completion with status 'failed' and
@@ -372,7 +371,11 @@ frame for points). Arrays are read-only views of the C++ completion (no copy).
       })
       .def_property_readonly("_points_address", [](const PyCompletion& self) { return address(self.c->completed.points.data()); })
       .def_property_readonly("_mesh_vertices_address", [](const PyCompletion& self) { return address(self.c->mesh.vertices.data()); });
+}
 
+/// _complete_points, _complete_points_timed, _complete_view: the completion entry points behind
+/// symgrasp.complete().
+void bind_complete(py::module_& m) {
   m.def("_complete_points", [](const py::handle& points, const py::object& normals, const py::handle& viewpoint,
                                const py::object& table, const std::string& method, const std::optional<std::string>& config_file,
                                const std::optional<std::string>& config_text, const py::object& up, std::uint64_t seed,
@@ -389,7 +392,10 @@ frame for points). Arrays are read-only views of the C++ completion (no copy).
     return py::make_tuple(py::cast(std::move(c)), ms);
   }, "As _complete_points, with the milliseconds spent in C++ (argument conversion included).");
   m.def("_complete_view", &complete_view);
+}
 
+/// Frame: one simulated Kinect frame with what perception made of it.
+void bind_frame(py::module_& m) {
   py::class_<FrameData, std::shared_ptr<FrameData>>(m, "Frame", R"doc(
 One simulated Kinect frame of an object on the table (the `simulate` experiment's trial): the depth
 the sensor returned, the noiseless per-pixel object id, and what perception made of it (the table
@@ -458,7 +464,10 @@ metres along the optical axis, 0 = no return. Arrays are read-only views (no cop
                (f.view ? std::to_string(f.view->cloud.size()) + " object points>" : "no view (" + f.reason + ")>");
       })
       .def_property_readonly("_depth_address", [](const FrameData& f) { return address(f.frame.depth.pixels.data()); });
+}
 
+/// _simulate and metrics: the simulated frame and the surface metrics of a completion.
+void bind_simulate_and_metrics(py::module_& m) {
   m.def("_simulate", &simulate);
 
   m.def("metrics", &metrics, py::arg("completion_or_points"), py::arg("truth"), py::arg("world_T_object") = py::none(),
@@ -471,6 +480,15 @@ Temples), Hausdorff. The truth is mapped by `world_T_object` (4 x 4, e.g. frame.
 into the completion's frame. Keys carry the units (_mm); fscore_*, precision_*, recall_* in [0, 1].
 The true-surface samples come from the stream (seed, 'metrics', truth.name, '-', 0, 'eval').
 )doc");
+}
+
+}  // namespace
+
+void bind_pipeline(py::module_& m) {
+  bind_completion(m);
+  bind_complete(m);
+  bind_frame(m);
+  bind_simulate_and_metrics(m);
 }
 
 }  // namespace symgrasp::python

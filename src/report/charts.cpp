@@ -294,11 +294,13 @@ void check_size(const char* what, int width, int height) {
                                 std::to_string(height) + " px is outside 320..8192 x 180..8192");
 }
 
-Frame layout(const FrameSpec& spec) {
-  check_size(spec.what, spec.width, spec.height);
+/// Space between stacked elements at scale s, px.
+int gap_at(double s) { return std::max(2, int(std::lround(6 * s))); }
+
+/// The frame's scale, fonts and spacings: below 0.7 of the default size, text would shrink past
+/// easy reading, so it stops shrinking there and the plot gives up the room instead.
+Frame scaled_frame(const FrameSpec& spec) {
   Frame f;
-  // Below 0.7 of the default size, text would shrink past easy reading: it stops shrinking there
-  // and the plot gives up the room instead.
   const double s = std::clamp(std::min(spec.width / 1024.0, spec.height / 576.0), 0.7, 8.0);
   const int thick = std::max(1, int(std::lround(s)));
   f.s = s;
@@ -311,82 +313,77 @@ Frame layout(const FrameSpec& spec) {
   f.pad = std::max(4, int(std::lround(12 * s)));
   f.tick_len = std::max(3, int(std::lround(5 * s)));
   f.swatch = std::max(6, int(std::lround(14 * s)));
-  const int gap = std::max(2, int(std::lround(6 * s)));
-  const int W = spec.width, H = spec.height;
+  return f;
+}
 
-  // Top: title, then the legend in centred rows.
-  int y = f.pad;
-  if (!spec.title.empty()) {
-    auto [text, font] = fit(hershey_ascii(spec.title), f.title_font, 0.5 * s, W - 2 * f.pad);
-    f.title = text;
-    f.title_font = font;
-    const TextSize t = measure(text, font);
-    f.title_baseline = y + t.ascent;
-    y += t.height() + gap;
-  }
-  if (spec.series.size() > 1) {
-    const TextSize probe = measure("Ag", f.legend_font);
-    const int row_h = std::max(f.swatch, probe.height());
-    const int entry_gap = 3 * gap, inner = gap;
-    // Greedy rows of (entry, width), each row centred.
-    std::vector<std::vector<std::pair<LegendEntry, int>>> rows(1);
-    std::vector<int> row_w(1, 0);
-    for (std::size_t i = 0; i < spec.series.size(); ++i) {
-      LegendEntry e;
-      e.text = cut_to(hershey_ascii(spec.series[i]), f.legend_font, W - 2 * f.pad - f.swatch - inner);
-      e.colour = spec.colours[i];
-      const int w = f.swatch + inner + measure(e.text, f.legend_font).width;
-      if (!rows.back().empty() && row_w.back() + entry_gap + w > W - 2 * f.pad) {
-        rows.emplace_back();
-        row_w.push_back(0);
-      }
-      row_w.back() += (rows.back().empty() ? 0 : entry_gap) + w;
-      rows.back().emplace_back(e, w);
+/// The title at the top, from row y (shrunk to fit, then cut). \return the row under it.
+int layout_title(const FrameSpec& spec, Frame& f, int y) {
+  if (spec.title.empty()) return y;
+  auto [text, font] = fit(hershey_ascii(spec.title), f.title_font, 0.5 * f.s, spec.width - 2 * f.pad);
+  f.title = text;
+  f.title_font = font;
+  const TextSize t = measure(text, font);
+  f.title_baseline = y + t.ascent;
+  return y + t.height() + gap_at(f.s);
+}
+
+/// The legend (more than one series) from row y: greedy rows of entries, each row centred.
+/// \return the row under it.
+int layout_legend(const FrameSpec& spec, Frame& f, int y) {
+  if (spec.series.size() <= 1) return y;
+  const int W = spec.width, gap = gap_at(f.s);
+  const TextSize probe = measure("Ag", f.legend_font);
+  const int row_h = std::max(f.swatch, probe.height());
+  const int entry_gap = 3 * gap, inner = gap;
+  std::vector<std::vector<std::pair<LegendEntry, int>>> rows(1);  // (entry, width)
+  std::vector<int> row_w(1, 0);
+  for (std::size_t i = 0; i < spec.series.size(); ++i) {
+    LegendEntry e;
+    e.text = cut_to(hershey_ascii(spec.series[i]), f.legend_font, W - 2 * f.pad - f.swatch - inner);
+    e.colour = spec.colours[i];
+    const int w = f.swatch + inner + measure(e.text, f.legend_font).width;
+    if (!rows.back().empty() && row_w.back() + entry_gap + w > W - 2 * f.pad) {
+      rows.emplace_back();
+      row_w.push_back(0);
     }
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      int x = (W - row_w[r]) / 2;
-      for (auto& [e, w] : rows[r]) {
-        e.x = x;
-        e.baseline = y + (row_h + probe.ascent - probe.descent) / 2;
-        x += w + entry_gap;
-        f.legend.push_back(e);
-      }
-      y += row_h + gap;
+    row_w.back() += (rows.back().empty() ? 0 : entry_gap) + w;
+    rows.back().emplace_back(e, w);
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    int x = (W - row_w[r]) / 2;
+    for (auto& [e, w] : rows[r]) {
+      e.x = x;
+      e.baseline = y + (row_h + probe.ascent - probe.descent) / 2;
+      x += w + entry_gap;
+      f.legend.push_back(e);
     }
+    y += row_h + gap;
   }
-  const TextSize tick_probe = measure("0", f.tick_font);
-  int plot_top = y + gap + tick_probe.ascent / 2;  // room for the top tick label
-  if (spec.top_labels) {
-    f.label_band = measure("0/0", f.note_font).height() + std::max(2, int(std::lround(4 * s)));
-    plot_top = std::max(plot_top, y + f.label_band);
-  }
+  return y;
+}
 
-  // Ticks first, from an estimate of the plot's height (the exact height depends on the group
-  // names, which depend on the slot width, which depends on the tick labels' width).
-  const int target = std::clamp(int(std::lround(0.62 * H / (55.0 * s))), 3, 10);
-  f.axis = make_axis(spec.data_lo, spec.data_hi, spec.y_min, spec.y_max, target, spec.what);
-
-  // Left: y label (turned), tick labels, tick marks.
+/// Left of the plot: the y label (turned), the tick labels and the tick marks. \return the plot's
+/// left column.
+int layout_y_side(const FrameSpec& spec, Frame& f) {
+  const int gap = gap_at(f.s);
   int x = f.pad;
   f.y_label = hershey_ascii(spec.y_label);
   if (!f.y_label.empty()) x += measure(f.y_label, f.label_font).height() + gap;
   int tick_w = 0;
   for (double t : f.axis.ticks) tick_w = std::max(tick_w, measure(tick_label(t, f.axis.decimals), f.tick_font).width);
-  x += tick_w + gap / 2 + f.tick_len;
-  const int plot_left = x;
-  const int plot_right = W - 1 - std::max(f.pad, int(std::lround(20 * s)));
-  if (plot_right - plot_left < 40)
-    throw std::invalid_argument(std::string(spec.what) + ": " + std::to_string(W) + " px is too narrow for the labels");
+  return x + tick_w + gap / 2 + f.tick_len;
+}
 
-  // Group names: one common font, the largest that fits every name in its slot on at most three
-  // lines (wrapping at spaces), else the smallest with lines cut.
+/// Group names: one common font, the largest that fits every name in its slot on at most three
+/// lines (wrapping at spaces), else the smallest with lines cut. \return the most lines a name has.
+std::size_t layout_group_names(const FrameSpec& spec, Frame& f, int plot_left, int plot_right) {
   const std::size_t n_groups = spec.groups.size();
   const double slot = double(plot_right - plot_left) / std::max<std::size_t>(1, n_groups);
   const int max_w = std::max(8, int(slot * 0.94));
   std::vector<std::string> names;
   for (const std::string& g : spec.groups) names.push_back(hershey_ascii_lines(g));
   Font gf = f.group_font;
-  const double min_scale = 0.35 * s;
+  const double min_scale = 0.35 * f.s;
   for (;;) {
     bool fits = true;
     f.group_lines.clear();
@@ -410,13 +407,18 @@ Frame layout(const FrameSpec& spec) {
   std::size_t max_lines = 0;
   for (const auto& lines : f.group_lines) max_lines = std::max(max_lines, lines.size());
   const TextSize gprobe = measure("Ag", gf);
-  f.group_line_height = gprobe.height() + std::max(1, gap / 3);
+  f.group_line_height = gprobe.height() + std::max(1, gap_at(f.s) / 3);
+  return max_lines;
+}
 
-  // Bottom, upward: x label, group names, notes, gap under the axis.
-  int yb = H - f.pad;
+/// Bottom, upward: x label, group names (`max_lines` lines), notes, gap under the axis.
+/// \return the plot's bottom row.
+int layout_bottom(const FrameSpec& spec, Frame& f, int plot_left, int plot_right, std::size_t max_lines) {
+  const int gap = gap_at(f.s);
+  int yb = spec.height - f.pad;
   f.x_label = hershey_ascii(spec.x_label);
   if (!f.x_label.empty()) {
-    auto [text, font] = fit(f.x_label, f.label_font, 0.4 * s, plot_right - plot_left);
+    auto [text, font] = fit(f.x_label, f.label_font, 0.4 * f.s, plot_right - plot_left);
     f.x_label = text;
     f.x_label_font = font;
     const TextSize t = measure(text, font);
@@ -430,7 +432,35 @@ Frame layout(const FrameSpec& spec) {
     f.note_baseline = yb - gap / 2 - t.descent;
     yb -= t.height() + gap / 2;
   }
-  const int plot_bottom = yb - gap;
+  return yb - gap;
+}
+
+/// Lays the frame out from the text sizes, top (title, legend) and left (y axis) first, then the
+/// group names in the slots that leaves, then the bottom band.
+Frame layout(const FrameSpec& spec) {
+  check_size(spec.what, spec.width, spec.height);
+  Frame f = scaled_frame(spec);
+  const double s = f.s;
+  const int gap = gap_at(s);
+  const int W = spec.width, H = spec.height;
+  const int y = layout_legend(spec, f, layout_title(spec, f, f.pad));
+  const TextSize tick_probe = measure("0", f.tick_font);
+  int plot_top = y + gap + tick_probe.ascent / 2;  // room for the top tick label
+  if (spec.top_labels) {
+    f.label_band = measure("0/0", f.note_font).height() + std::max(2, int(std::lround(4 * s)));
+    plot_top = std::max(plot_top, y + f.label_band);
+  }
+
+  // Ticks first, from an estimate of the plot's height (the exact height depends on the group
+  // names, which depend on the slot width, which depends on the tick labels' width).
+  const int target = std::clamp(int(std::lround(0.62 * H / (55.0 * s))), 3, 10);
+  f.axis = make_axis(spec.data_lo, spec.data_hi, spec.y_min, spec.y_max, target, spec.what);
+  const int plot_left = layout_y_side(spec, f);
+  const int plot_right = W - 1 - std::max(f.pad, int(std::lround(20 * s)));
+  if (plot_right - plot_left < 40)
+    throw std::invalid_argument(std::string(spec.what) + ": " + std::to_string(W) + " px is too narrow for the labels");
+  const std::size_t max_lines = layout_group_names(spec, f, plot_left, plot_right);
+  const int plot_bottom = layout_bottom(spec, f, plot_left, plot_right, max_lines);
   if (plot_bottom - plot_top < 40)
     throw std::invalid_argument(std::string(spec.what) + ": " + std::to_string(H) + " px is too low for the labels");
   f.plot = cv::Rect(plot_left, plot_top, plot_right - plot_left + 1, plot_bottom - plot_top + 1);
@@ -533,6 +563,120 @@ void update_range(double& lo, double& hi, double v) {
   hi = std::isfinite(hi) ? std::max(hi, v) : v;
 }
 
+/// \throws std::invalid_argument when the chart's values, intervals or labels are not one row per
+/// series of one entry per group.
+void check_bar_chart(const BarChart& chart) {
+  const std::size_t ns = chart.series.size(), ng = chart.groups.size();
+  auto bad = [](const std::string& msg) { return std::invalid_argument("bar_chart: " + msg); };
+  if (chart.values.size() != ns)
+    throw bad("values has " + std::to_string(chart.values.size()) + " series, series names " + std::to_string(ns));
+  for (std::size_t i = 0; i < ns; ++i)
+    if (chart.values[i].size() != ng)
+      throw bad("values[" + std::to_string(i) + "] has " + std::to_string(chart.values[i].size()) +
+                " entries for " + std::to_string(ng) + " groups");
+  if (!chart.intervals.empty()) {
+    if (chart.intervals.size() != ns) throw bad("intervals must be empty or one row per series");
+    for (const auto& row : chart.intervals)
+      if (row.size() != ng) throw bad("intervals must have one entry per group");
+  }
+  if (!chart.labels.empty()) {
+    if (chart.labels.size() != ns) throw bad("labels must be empty or one row per series");
+    for (const auto& row : chart.labels)
+      if (row.size() != ng) throw bad("labels must have one entry per group");
+  }
+}
+
+/// The bar chart's frame: its texts, the data range (bars from 0, interval ends, references),
+/// notes where a value is missing and a band for bar labels where there are any.
+FrameSpec bar_frame_spec(const BarChart& chart) {
+  const std::size_t ns = chart.series.size(), ng = chart.groups.size();
+  FrameSpec spec;
+  spec.what = "bar_chart";
+  spec.title = chart.title;
+  spec.y_label = chart.y_label;
+  spec.x_label = chart.x_label;
+  spec.groups = chart.groups;
+  spec.series = chart.series;
+  spec.colours = series_colours(chart.colours, ns);
+  spec.y_min = chart.y_min;
+  spec.y_max = chart.y_max;
+  spec.width = chart.width;
+  spec.height = chart.height;
+  bool any_label = false;
+  for (std::size_t i = 0; i < ns; ++i)
+    for (std::size_t g = 0; g < ng; ++g) {
+      const double v = chart.values[i][g];
+      if (!std::isfinite(v)) {
+        spec.notes = true;
+        continue;
+      }
+      update_range(spec.data_lo, spec.data_hi, v);
+      update_range(spec.data_lo, spec.data_hi, 0.0);  // bars start at 0
+      if (!chart.intervals.empty() && chart.intervals[i][g].valid()) {
+        update_range(spec.data_lo, spec.data_hi, chart.intervals[i][g].lo);
+        update_range(spec.data_lo, spec.data_hi, chart.intervals[i][g].hi);
+      }
+      any_label = any_label || (!chart.labels.empty() && !chart.labels[i][g].empty());
+    }
+  for (const ReferenceLine& r : chart.references) update_range(spec.data_lo, spec.data_hi, r.value);
+  spec.top_labels = any_label;
+  return spec;
+}
+
+/// The bars, from the value-0 row to each finite value's row (the axis row itself stays the
+/// axis's).
+void draw_bars(cv::Mat& m, const Frame& f, const BarChart& chart, const std::vector<Rgb>& colours) {
+  const std::size_t ns = chart.series.size(), ng = chart.groups.size();
+  const int base = f.row(0.0);
+  for (std::size_t i = 0; i < ns; ++i)
+    for (std::size_t g = 0; g < ng; ++g) {
+      const double v = chart.values[i][g];
+      const auto cols = bar_columns(f, g, i, ns);
+      if (!std::isfinite(v)) continue;
+      const int r = f.row(v);
+      // Rows [top, base) for a positive bar: its height in pixels is base − row(v), proportional
+      // to the value on the axis.
+      if (r < base) fill(m, cols.first, r, cols.second, base - 1, colours[i]);
+      else if (r > base) fill(m, cols.first, base + 1, cols.second, r, colours[i]);
+    }
+}
+
+/// Over the bars: "n/a" notes for missing values, error bars with caps, and the labels above the
+/// bars (or their error bars), kept inside the label band.
+void draw_bar_marks(cv::Mat& m, const Frame& f, const BarChart& chart) {
+  const std::size_t ns = chart.series.size(), ng = chart.groups.size();
+  const int base = f.row(0.0);
+  const int thick = std::max(1, int(std::lround(f.s)));
+  for (std::size_t i = 0; i < ns; ++i)
+    for (std::size_t g = 0; g < ng; ++g) {
+      const double v = chart.values[i][g];
+      const auto cols = bar_columns(f, g, i, ns);
+      const int cx = (cols.first + cols.second) / 2;
+      if (!std::isfinite(v)) {
+        draw_note(m, f, "n/a", "-", cols);
+        continue;
+      }
+      int top = f.row(v);
+      if (v < 0.0) top = base;
+      if (!chart.intervals.empty() && chart.intervals[i][g].valid()) {
+        const Interval& in = chart.intervals[i][g];
+        const int r_lo = f.row(std::min(in.lo, in.hi)), r_hi = f.row(std::max(in.lo, in.hi));
+        const int half_cap = std::max(2, std::min((cols.second - cols.first) / 4, int(std::lround(7 * f.s))));
+        vline(m, cx, r_hi, r_lo, thick, kWhisker);
+        hline(m, cx - half_cap, cx + half_cap, r_hi, thick, kWhisker);
+        hline(m, cx - half_cap, cx + half_cap, r_lo, thick, kWhisker);
+        top = std::min(top, r_hi);
+      }
+      if (!chart.labels.empty() && !chart.labels[i][g].empty()) {
+        const std::string text = hershey_ascii(chart.labels[i][g]);
+        const TextSize t = measure(text, f.note_font);
+        const int baseline = std::max(top - std::max(2, int(std::lround(4 * f.s))) - t.descent,
+                                      f.top() - f.label_band + t.ascent);
+        put_centred(m, text, cx, baseline, f.note_font, kInk);
+      }
+    }
+}
+
 /// Linear interpolation between order statistics of sorted `x` (Hyndman–Fan type 7).
 double percentile(const std::vector<double>& x, double p) {
   const double h = (double(x.size()) - 1.0) * p;
@@ -611,102 +755,15 @@ const std::vector<Rgb>& chart_palette() {
 }
 
 Image<Rgb> bar_chart(const BarChart& chart) {
-  const std::size_t ns = chart.series.size(), ng = chart.groups.size();
-  auto bad = [](const std::string& msg) { return std::invalid_argument("bar_chart: " + msg); };
-  if (chart.values.size() != ns)
-    throw bad("values has " + std::to_string(chart.values.size()) + " series, series names " + std::to_string(ns));
-  for (std::size_t i = 0; i < ns; ++i)
-    if (chart.values[i].size() != ng)
-      throw bad("values[" + std::to_string(i) + "] has " + std::to_string(chart.values[i].size()) +
-                " entries for " + std::to_string(ng) + " groups");
-  if (!chart.intervals.empty()) {
-    if (chart.intervals.size() != ns) throw bad("intervals must be empty or one row per series");
-    for (const auto& row : chart.intervals)
-      if (row.size() != ng) throw bad("intervals must have one entry per group");
-  }
-  if (!chart.labels.empty()) {
-    if (chart.labels.size() != ns) throw bad("labels must be empty or one row per series");
-    for (const auto& row : chart.labels)
-      if (row.size() != ng) throw bad("labels must have one entry per group");
-  }
-
-  FrameSpec spec;
-  spec.what = "bar_chart";
-  spec.title = chart.title;
-  spec.y_label = chart.y_label;
-  spec.x_label = chart.x_label;
-  spec.groups = chart.groups;
-  spec.series = chart.series;
-  spec.colours = series_colours(chart.colours, ns);
-  spec.y_min = chart.y_min;
-  spec.y_max = chart.y_max;
-  spec.width = chart.width;
-  spec.height = chart.height;
-  bool any_label = false;
-  for (std::size_t i = 0; i < ns; ++i)
-    for (std::size_t g = 0; g < ng; ++g) {
-      const double v = chart.values[i][g];
-      if (!std::isfinite(v)) {
-        spec.notes = true;
-        continue;
-      }
-      update_range(spec.data_lo, spec.data_hi, v);
-      update_range(spec.data_lo, spec.data_hi, 0.0);  // bars start at 0
-      if (!chart.intervals.empty() && chart.intervals[i][g].valid()) {
-        update_range(spec.data_lo, spec.data_hi, chart.intervals[i][g].lo);
-        update_range(spec.data_lo, spec.data_hi, chart.intervals[i][g].hi);
-      }
-      any_label = any_label || (!chart.labels.empty() && !chart.labels[i][g].empty());
-    }
-  for (const ReferenceLine& r : chart.references) update_range(spec.data_lo, spec.data_hi, r.value);
-  spec.top_labels = any_label;
+  check_bar_chart(chart);
+  const FrameSpec spec = bar_frame_spec(chart);
   const Frame f = layout(spec);
-
   Image<Rgb> image(chart.width, chart.height, kWhite);
   cv::Mat m(image.height, image.width, CV_8UC3, image.pixels.data());
   draw_grid(m, f);
-  const int base = f.row(0.0);
-  for (std::size_t i = 0; i < ns; ++i)
-    for (std::size_t g = 0; g < ng; ++g) {
-      const double v = chart.values[i][g];
-      const auto cols = bar_columns(f, g, i, ns);
-      if (!std::isfinite(v)) continue;
-      const int r = f.row(v);
-      // Rows [top, base) for a positive bar: its height in pixels is base − row(v), proportional
-      // to the value on the axis; the axis row itself stays the axis's.
-      if (r < base) fill(m, cols.first, r, cols.second, base - 1, spec.colours[i]);
-      else if (r > base) fill(m, cols.first, base + 1, cols.second, r, spec.colours[i]);
-    }
+  draw_bars(m, f, chart, spec.colours);
   draw_references(m, f, chart.references);
-  const int thick = std::max(1, int(std::lround(f.s)));
-  for (std::size_t i = 0; i < ns; ++i)
-    for (std::size_t g = 0; g < ng; ++g) {
-      const double v = chart.values[i][g];
-      const auto cols = bar_columns(f, g, i, ns);
-      const int cx = (cols.first + cols.second) / 2;
-      if (!std::isfinite(v)) {
-        draw_note(m, f, "n/a", "-", cols);
-        continue;
-      }
-      int top = f.row(v);
-      if (v < 0.0) top = base;
-      if (!chart.intervals.empty() && chart.intervals[i][g].valid()) {
-        const Interval& in = chart.intervals[i][g];
-        const int r_lo = f.row(std::min(in.lo, in.hi)), r_hi = f.row(std::max(in.lo, in.hi));
-        const int half_cap = std::max(2, std::min((cols.second - cols.first) / 4, int(std::lround(7 * f.s))));
-        vline(m, cx, r_hi, r_lo, thick, kWhisker);
-        hline(m, cx - half_cap, cx + half_cap, r_hi, thick, kWhisker);
-        hline(m, cx - half_cap, cx + half_cap, r_lo, thick, kWhisker);
-        top = std::min(top, r_hi);
-      }
-      if (!chart.labels.empty() && !chart.labels[i][g].empty()) {
-        const std::string text = hershey_ascii(chart.labels[i][g]);
-        const TextSize t = measure(text, f.note_font);
-        const int baseline = std::max(top - std::max(2, int(std::lround(4 * f.s))) - t.descent,
-                                      f.top() - f.label_band + t.ascent);
-        put_centred(m, text, cx, baseline, f.note_font, kInk);
-      }
-    }
+  draw_bar_marks(m, f, chart);
   draw_frame(m, f, Swatch::kFilled);
   return image;
 }

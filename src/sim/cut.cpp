@@ -156,61 +156,45 @@ std::vector<std::uint32_t> grow_patch(const Cloud& samples, std::size_t seed, do
   return patch;
 }
 
-
-}  // namespace
-
-CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& noise, const SensorOptions& holes,
-                 const KinectCamera& camera, RandomStream& rng) {
-  validate(mesh, options, holes, camera);
-  (void)expected_axial_sigma(noise, camera, 1.0, 0.0);  // validates the model name (InputError)
-  const Box3 box = bounding_box(mesh.vertices);
-  const Vec3 c = box.center();
-  const double reach = 0.5 * box.extents().norm();
-  if (!(options.distance > reach))
-    throw std::invalid_argument("cut_view: expected a distance beyond the object's bounding sphere (> " + str(reach) +
-                                " m) so that every point lies in front of the viewpoint, got " + str(options.distance));
-
-  // 1. Samples, then the view direction, then the key of the per-call root substream.
-  const Cloud samples = eval::sample_surface(mesh, options.samples, rng);
-  const std::size_t n = samples.size();
+/// The view direction: azimuth uniform in [0, 2π), then elevation uniform in the configured range.
+Vec3 view_direction(const CutOptions& options, RandomStream& rng) {
   const double azimuth = rng.uniform(0.0, 2.0 * kPi);
   const double elevation = rng.uniform(options.elevation_min_deg, options.elevation_max_deg) * kPi / 180.0;
-  const RandomStream root = rng.substream(rng.next_u64());
+  return Vec3(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+}
 
-  CutView view;
-  const Vec3 d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
-  view.direction = d;
-  view.viewpoint = c + options.distance * d;
-
-  // 2. The seed faces the view: the sample farthest along d (lowest index on ties).
+/// The seed of the patch: the sample farthest along d from c (lowest index on ties).
+std::size_t facing_sample(const Cloud& samples, const Vec3& c, const Vec3& d) {
   std::size_t seed = 0;
   double best = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
     const double h = (samples.points[i] - c).dot(d);
     if (h > best) { best = h; seed = i; }
   }
-  view.seed = samples.points[seed];
+  return seed;
+}
 
-  // 3. One connected patch of round(fraction · N) samples (fewer if the component runs out).
-  const double spacing = std::sqrt(surface_area(mesh) / double(n));
-  const std::size_t target = std::max<std::size_t>(1, std::size_t(std::llround(options.fraction * double(n))));
-  const std::vector<std::uint32_t> patch = grow_patch(samples, seed, kRadiusInSpacings * spacing, target);
-  view.patch_samples = patch.size();
-  view.area_fraction = double(patch.size()) / double(n);
-
-  // 4. Noise along each point's ray from the viewpoint, at its depth and incidence angle.
-  const Vec3& eye = view.viewpoint;
-  const double sigma_disparity = disparity_noise_px(noise, camera);
-  const double theta_cap = nguyen_theta_cap(holes);  // faces edge-on to the view stay finite
+/// The patch's points after the noise, with their noisy depths along the viewing axis (m).
+struct NoisyPatch {
   std::vector<Vec3> points;
   std::vector<double> depths;
-  points.reserve(patch.size());
-  depths.reserve(patch.size());
+};
+
+/// Step 4: noise along each patch point's ray from `eye`, at its depth and incidence angle; point
+/// k draws from root.substream(k); points the noise puts behind the sensor give no return.
+NoisyPatch noisy_patch(const Cloud& samples, const std::vector<std::uint32_t>& patch, const Vec3& eye, const Vec3& d,
+                       const NoiseModel& noise, const SensorOptions& holes, const KinectCamera& camera,
+                       const RandomStream& root) {
+  const double sigma_disparity = disparity_noise_px(noise, camera);
+  const double theta_cap = nguyen_theta_cap(holes);  // faces edge-on to the view stay finite
+  NoisyPatch out;
+  out.points.reserve(patch.size());
+  out.depths.reserve(patch.size());
   for (const std::uint32_t k : patch) {
     const Vec3& p = samples.points[k];
     if (noise.model == "none") {  // the sample itself, exactly (no round trip through the ray)
-      points.push_back(p);
-      depths.push_back(-(p - eye).dot(d));
+      out.points.push_back(p);
+      out.depths.push_back(-(p - eye).dot(d));
       continue;
     }
     const Vec3 ray = p - eye;
@@ -233,24 +217,30 @@ CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& 
       lateral = sigma_m * (g1 * e1 + g2 * e2);
       if (!(z_noisy > 0)) continue;  // behind the sensor: no return
     }
-    points.push_back(eye + u * (length * z_noisy / z) + lateral);
-    depths.push_back(z_noisy);
+    out.points.push_back(eye + u * (length * z_noisy / z) + lateral);
+    out.depths.push_back(z_noisy);
   }
+  return out;
+}
 
-  // 5. Holes after the noise: blobs centred on random patch points, radius in pixels at the
-  // centre's depth, everything within that 3-D distance removed.
+/// Step 5, holes after the noise: blobs centred on random patch points, radius in pixels at the
+/// centre's depth, everything within that 3-D distance removed (counted in `removed`).
+/// \return the indices of the points kept, in patch order.
+std::vector<std::size_t> punch_holes(const NoisyPatch& patch, const SensorOptions& holes, const KinectCamera& camera,
+                                     const RandomStream& root, std::size_t& removed) {
+  const std::vector<Vec3>& points = patch.points;
   std::vector<char> keep(points.size(), 1);
   if (holes.holes && !points.empty()) {
     RandomStream s = root.substream(kHoleStream);
     for (int h = 0; h < holes.hole_count; ++h) {
       const std::size_t centre = std::size_t(s.uniform_int(points.size()));
       const double r_px = s.uniform(holes.hole_radius_min, holes.hole_radius_max);
-      const double r = r_px * depths[centre] / camera.intrinsics.fx;
+      const double r = r_px * patch.depths[centre] / camera.intrinsics.fx;
       const Vec3 q = points[centre];
       for (std::size_t i = 0; i < points.size(); ++i)
         if (keep[i] && (points[i] - q).squaredNorm() <= r * r) {
           keep[i] = 0;
-          ++view.hole_samples;
+          ++removed;
         }
     }
   }
@@ -258,17 +248,57 @@ CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& 
   kept.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     if (keep[i]) kept.push_back(i);
+  return kept;
+}
 
-  // 6. Uniform subsample without replacement (partial Fisher–Yates), patch order kept.
-  if (options.output_points > 0 && options.output_points < kept.size()) {
-    RandomStream s = root.substream(kSubsampleStream);
-    for (std::size_t i = 0; i < options.output_points; ++i)
-      std::swap(kept[i], kept[i + std::size_t(s.uniform_int(kept.size() - i))]);
-    kept.resize(options.output_points);
-    std::sort(kept.begin(), kept.end());
-  }
+/// Step 6: a uniform subsample of `count` of `kept` without replacement (partial Fisher–Yates),
+/// patch order kept; nothing when count is 0 or not below the size.
+void subsample(std::vector<std::size_t>& kept, std::size_t count, const RandomStream& root) {
+  if (count == 0 || count >= kept.size()) return;
+  RandomStream s = root.substream(kSubsampleStream);
+  for (std::size_t i = 0; i < count; ++i) std::swap(kept[i], kept[i + std::size_t(s.uniform_int(kept.size() - i))]);
+  kept.resize(count);
+  std::sort(kept.begin(), kept.end());
+}
+
+}  // namespace
+
+CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& noise, const SensorOptions& holes,
+                 const KinectCamera& camera, RandomStream& rng) {
+  validate(mesh, options, holes, camera);
+  (void)expected_axial_sigma(noise, camera, 1.0, 0.0);  // validates the model name (InputError)
+  const Box3 box = bounding_box(mesh.vertices);
+  const Vec3 c = box.center();
+  const double reach = 0.5 * box.extents().norm();
+  if (!(options.distance > reach))
+    throw std::invalid_argument("cut_view: expected a distance beyond the object's bounding sphere (> " + str(reach) +
+                                " m) so that every point lies in front of the viewpoint, got " + str(options.distance));
+
+  // 1. Samples, then the view direction, then the key of the per-call root substream.
+  const Cloud samples = eval::sample_surface(mesh, options.samples, rng);
+  const std::size_t n = samples.size();
+  CutView view;
+  view.direction = view_direction(options, rng);
+  const RandomStream root = rng.substream(rng.next_u64());
+  const Vec3& d = view.direction;
+  view.viewpoint = c + options.distance * d;
+
+  // 2. The seed faces the view; 3. one connected patch of round(fraction · N) samples grows from it
+  // (fewer if the component runs out).
+  const std::size_t seed = facing_sample(samples, c, d);
+  view.seed = samples.points[seed];
+  const double spacing = std::sqrt(surface_area(mesh) / double(n));
+  const std::size_t target = std::max<std::size_t>(1, std::size_t(std::llround(options.fraction * double(n))));
+  const std::vector<std::uint32_t> patch = grow_patch(samples, seed, kRadiusInSpacings * spacing, target);
+  view.patch_samples = patch.size();
+  view.area_fraction = double(patch.size()) / double(n);
+
+  // 4. Noise; 5. holes; 6. subsampling.
+  const NoisyPatch noisy = noisy_patch(samples, patch, view.viewpoint, d, noise, holes, camera, root);
+  std::vector<std::size_t> kept = punch_holes(noisy, holes, camera, root, view.hole_samples);
+  subsample(kept, options.output_points, root);
   view.cloud.points.reserve(kept.size());
-  for (const std::size_t i : kept) view.cloud.points.push_back(points[i]);
+  for (const std::size_t i : kept) view.cloud.points.push_back(noisy.points[i]);
   return view;
 }
 

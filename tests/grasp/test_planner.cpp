@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "grasp/grasp_internal.hpp"
 #include "grasp_fixtures.hpp"
 
 namespace symgrasp::grasp {
@@ -152,6 +153,99 @@ TEST(Planner, SuperquadricCandidatesAreTensAlongPrincipalAxes) {
     const double expected = c.x() > 0.9 ? 0.05 : c.y() > 0.9 ? 0.04 : 0.10;
     EXPECT_NEAR(g.width, expected, 1e-9);
   }
+}
+
+// Step 4 of the planner: a rotational family is swept through the whole turn in δφ steps, a linear
+// one through every δα lattice point of its extent (counted from mid-extent), an end cap not at all.
+TEST(PlannerSteps, FamilyMembersCoverTheTurnOrTheExtent) {
+  const PlannerOptions o;
+  const Grasp side = side_grasp(0, 0, 0.06, Vec3::UnitX());
+  const auto turn = family_members(side, vertical_family(0, 0, 0.12), o);
+  ASSERT_EQ(turn.size(), 72u);
+  for (std::size_t k = 0; k < turn.size(); ++k) {
+    EXPECT_EQ(turn[k].first, double(k) * o.delta_phi);
+    EXPECT_EQ(turn[k].second, 0.0);
+  }
+  GraspFamily prism = vertical_family(0, 0, 0.12);
+  prism.kind = GraspFamily::Kind::linear;
+  prism.alpha_min = 0.013;  // extent [1.3, 12] cm: mid-extent 6.65 cm
+  const auto slide = family_members(side, prism, o);
+  const double mid = 0.5 * (prism.alpha_min + prism.alpha_max);
+  ASSERT_EQ(slide.size(), 11u);  // α = −5 .. 5 cm
+  for (const auto& [phi, alpha] : slide) {
+    EXPECT_EQ(phi, 0.0);
+    EXPECT_GE(mid + alpha, prism.alpha_min);
+    EXPECT_LE(mid + alpha, prism.alpha_max);
+  }
+  EXPECT_NEAR(slide.front().second, -0.05, 1e-12);
+  EXPECT_NEAR(slide.back().second, 0.05, 1e-12);
+  Grasp cap = side;
+  cap.approach = Vec3(0.3, 0.0, -1.0).normalized();  // 17° off the axis: an end-cap grasp
+  const auto stay = family_members(cap, prism, o);
+  ASSERT_EQ(stay.size(), 1u);
+  EXPECT_EQ(stay.front(), std::make_pair(0.0, 0.0));
+}
+
+// One move of the eq. 4 search: the neighbours of a member are its family's (Δφ, Δα) ∈ {−1, 0, 1}²
+// (Δφ only on a rotational family), and the move goes to the neighbour of highest manipulability
+// over those members and ψ − δψ, ψ, ψ + δψ, as brute force over the same 26 neighbours finds it;
+// with nothing better, no move.
+TEST(ManipulabilitySearchSteps, BestMoveIsTheBestOfTheNeighbours) {
+  const double R = 0.03, H = 0.12, x = 0.35, y = 0.0;
+  const ArmReach arm;
+  const GraspPlanner planner(cylinder(R, H, x, y), Obstacles{}, PlannerOptions{}, &arm);
+  const GraspFamily family = vertical_family(x, y, H);
+  const Grasp seed = side_grasp(x, y, 0.06, Vec3::UnitY());
+  const SearchOptions options;
+  int moves_checked = 0;
+  for (int k = 0; k < 72; k += 9) {
+    Grasp g;
+    if (planner.member(seed, family, k * options.delta_phi, 0.0, g, false) != Verdict::ok) continue;
+    const auto feasible = arm.feasible(g);
+    if (feasible.empty()) continue;
+    const auto start = arm.solve(g, feasible[0].variant, feasible[0].branch,
+                                 0.5 * (feasible[0].interval.lo + feasible[0].interval.hi));
+    if (!start) continue;
+    const NeighbourMembers n = neighbour_members(planner, family, seed, g, options);
+    ASSERT_EQ(n.size(), 9u) << "a rotational family moves in φ and α";
+    for (const auto& [key, member] : n) {
+      if (!member) continue;
+      EXPECT_NEAR(member->phi, g.phi + key.first * options.delta_phi, 1e-12);
+      EXPECT_NEAR(member->alpha, g.alpha + key.second * options.delta_alpha, 1e-12);
+    }
+    double brute = start->manipulability;
+    int solves = 0;
+    for (const auto& [key, member] : n)
+      for (int ds = -1; ds <= 1; ++ds) {
+        if (!member || (!key.first && !key.second && !ds)) continue;
+        ++solves;
+        const auto s = arm.solve(*member, start->variant, start->branch,
+                                 std::remainder(start->psi + ds * options.delta_psi, 2.0 * kPi));
+        if (s) brute = std::max(brute, s->manipulability);
+      }
+    double best = start->manipulability;
+    int evaluations = 0;
+    const auto move = best_move(arm, n, *start, options, best, evaluations);
+    EXPECT_EQ(evaluations, solves);
+    if (brute > start->manipulability + 1e-12) {
+      ASSERT_TRUE(move);
+      EXPECT_EQ(best, brute);
+      EXPECT_EQ(move->second.manipulability, brute);
+      EXPECT_EQ(move->second.variant, start->variant);
+      EXPECT_EQ(move->second.branch, start->branch);
+      ++moves_checked;
+    } else {
+      EXPECT_FALSE(move);
+    }
+    double unbeatable = brute + 1.0;
+    EXPECT_FALSE(best_move(arm, n, *start, options, unbeatable, evaluations)) << "nothing beats the best by 1";
+  }
+  EXPECT_GE(moves_checked, 2);
+  GraspFamily prism = family;
+  prism.kind = GraspFamily::Kind::linear;
+  Grasp g;
+  ASSERT_EQ(planner.member(seed, prism, 0.0, 0.0, g, false), Verdict::ok);
+  EXPECT_EQ(neighbour_members(planner, prism, seed, g, options).size(), 3u) << "a linear family moves in α only";
 }
 
 TEST(ManipulabilitySearch, EndsAtLatticeMaximaAndFindsTheBruteForceMaximum) {

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -410,21 +411,70 @@ void validate(const std::vector<Vec3>& points, const SuperquadricOptions& o) {
 
 }  // namespace
 
-SuperquadricFit fit_superquadric(const std::vector<Vec3>& points, const SuperquadricOptions& options) {
-  validate(points, options);
+namespace {
+
+/// The options as the fit uses them: the table plane with a unit normal.
+SuperquadricOptions normalised_options(const SuperquadricOptions& options) {
   SuperquadricOptions o = options;
   if (o.rest_on_table) {
     const double norm = o.table.normal.norm();
     o.table.normal /= norm;
     o.table.offset /= norm;
   }
-  std::vector<double> scales = o.voxel_scales;
-  if (scales.empty()) scales.push_back(0.0);
+  return o;
+}
 
-  // PCA frame of the whole cloud.
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : points) centroid += p;
-  centroid /= static_cast<double>(points.size());
+/// Steps 2 and 3 over every scale: each start solved at each scale kept, coarse to fine, only the
+/// best start going on before the first scale larger than selection_points and after the last.
+/// \return the Ceres iterations of all solves.
+int solve_coarse_to_fine(const std::vector<Vec3>& points, const std::vector<double>& scales,
+                         const SuperquadricOptions& o, std::vector<Params>& alive, std::ostringstream& log) {
+  int iterations = 0;
+  bool solved_any = false;
+  for (std::size_t s = 0; s < scales.size(); ++s) {
+    const bool last = s + 1 == scales.size();
+    const std::optional<std::vector<Vec3>> pts = detail::scale_points(points, scales[s], last, o, log);
+    if (!pts) continue;
+    if (alive.size() > 1 && solved_any && o.selection_points > 0 && pts->size() > o.selection_points) {
+      keep_best(alive, log);
+    }
+    for (Params& p : alive) {
+      const int before = p.iterations;
+      solve(*pts, o, last, p);
+      iterations += p.iterations - before;
+      log << " [" << p.iterations - before << " it]";
+    }
+    solved_any = true;
+    if (last && alive.size() > 1) keep_best(alive, log);
+    log << ";";
+  }
+  return iterations;
+}
+
+/// The fit of the one start left, its pose from the normalised quaternion.
+SuperquadricFit fit_of(const Params& p, int iterations, std::ostringstream& log) {
+  SuperquadricFit fit;
+  fit.shape.size = Vec3(p.size[0], p.size[1], p.size[2]);
+  fit.shape.e1 = p.eps[0];
+  fit.shape.e2 = p.eps[1];
+  fit.shape.world_T_sq = Pose::Identity();
+  fit.shape.world_T_sq.linear() =
+      Eigen::Quaterniond(p.quat[0], p.quat[1], p.quat[2], p.quat[3]).normalized().toRotationMatrix();
+  fit.shape.world_T_sq.translation() = Vec3(p.centre[0], p.centre[1], p.centre[2]);
+  fit.cost = p.cost;
+  fit.iterations = iterations;
+  fit.converged = p.converged && std::isfinite(p.cost);
+  log << " Ceres: " << p.report;
+  fit.message = log.str();
+  return fit;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::vector<Eigen::Matrix3d> initial_frames(const std::vector<Vec3>& points, const Vec3& centroid,
+                                            const SuperquadricOptions& o) {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const Vec3& p : points) cov += (p - centroid) * (p - centroid).transpose();
   cov /= static_cast<double>(points.size());
@@ -456,61 +506,47 @@ SuperquadricFit fit_superquadric(const std::vector<Vec3>& points, const Superqua
     add_frame(frame(V.col(2), V.col(1)));
     add_frame(frame(V.col(2), V.col(0)));
   }
+  return frames;
+}
 
+std::optional<std::vector<Vec3>> scale_points(const std::vector<Vec3>& points, double scale, bool last,
+                                              const SuperquadricOptions& o, std::ostream& log) {
+  std::vector<Vec3> pts = voxel_downsample(points, scale);
+  log << " scale " << scale << " m: " << pts.size() << " pts";
+  if (!last && (pts.size() < kMinScalePoints || (scale > 0.0 && pts.size() > kSkipShare * points.size()))) {
+    log << " (skipped);";
+    return std::nullopt;
+  }
+  if (pts.size() < kMinPoints) {
+    pts = points;
+    log << " (too few: full cloud instead)";
+  }
+  if (o.max_points > 0 && pts.size() > o.max_points) {
+    pts = evenly_spaced(pts, o.max_points);
+    log << " (" << pts.size() << " kept)";
+  }
+  return pts;
+}
+
+}  // namespace detail
+
+SuperquadricFit fit_superquadric(const std::vector<Vec3>& points, const SuperquadricOptions& options) {
+  validate(points, options);
+  const SuperquadricOptions o = normalised_options(options);
+  std::vector<double> scales = o.voxel_scales;
+  if (scales.empty()) scales.push_back(0.0);
+
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  const std::vector<Eigen::Matrix3d> frames = detail::initial_frames(points, centroid, o);
   std::vector<Params> alive;
   for (const auto& R : frames) alive.push_back(initial_params(points, centroid, R, o));
 
   std::ostringstream log;
   log << frames.size() << " initialisation(s);";
-  int iterations = 0;
-  bool solved_any = false;
-  for (std::size_t s = 0; s < scales.size(); ++s) {
-    const bool last = s + 1 == scales.size();
-    std::vector<Vec3> pts = detail::voxel_downsample(points, scales[s]);
-    log << " scale " << scales[s] << " m: " << pts.size() << " pts";
-    if (!last && (pts.size() < kMinScalePoints ||
-                  (scales[s] > 0.0 && pts.size() > kSkipShare * points.size()))) {
-      log << " (skipped);";
-      continue;
-    }
-    if (pts.size() < kMinPoints) {
-      pts = points;
-      log << " (too few: full cloud instead)";
-    }
-    if (o.max_points > 0 && pts.size() > o.max_points) {
-      pts = evenly_spaced(pts, o.max_points);
-      log << " (" << pts.size() << " kept)";
-    }
-    // Before the first scale larger than selection_points, only the best start goes on.
-    if (alive.size() > 1 && solved_any && o.selection_points > 0 && pts.size() > o.selection_points) {
-      keep_best(alive, log);
-    }
-    for (Params& p : alive) {
-      const int before = p.iterations;
-      solve(pts, o, last, p);
-      iterations += p.iterations - before;
-      log << " [" << p.iterations - before << " it]";
-    }
-    solved_any = true;
-    if (last && alive.size() > 1) keep_best(alive, log);
-    log << ";";
-  }
-
-  const Params& p = alive.front();
-  SuperquadricFit fit;
-  fit.shape.size = Vec3(p.size[0], p.size[1], p.size[2]);
-  fit.shape.e1 = p.eps[0];
-  fit.shape.e2 = p.eps[1];
-  fit.shape.world_T_sq = Pose::Identity();
-  fit.shape.world_T_sq.linear() =
-      Eigen::Quaterniond(p.quat[0], p.quat[1], p.quat[2], p.quat[3]).normalized().toRotationMatrix();
-  fit.shape.world_T_sq.translation() = Vec3(p.centre[0], p.centre[1], p.centre[2]);
-  fit.cost = p.cost;
-  fit.iterations = iterations;
-  fit.converged = p.converged && std::isfinite(p.cost);
-  log << " Ceres: " << p.report;
-  fit.message = log.str();
-  return fit;
+  const int iterations = solve_coarse_to_fine(points, scales, o, alive, log);
+  return fit_of(alive.front(), iterations, log);
 }
 
 }  // namespace symgrasp::completion

@@ -87,6 +87,88 @@ double triangle_area(const Vec3& p, const Vec3& q, const Vec3& r) {
   return 0.5 * (q - p).cross(r - p).norm();
 }
 
+/// Lattice of one box face at grid size m, projected onto the surface ((m+1)² points, row j by row).
+void projected_lattice(const Superquadric& sq, const BoxFace& f, int m, std::vector<Vec3>& out) {
+  out.resize(std::size_t(m + 1) * (m + 1));
+  for (int j = 0; j <= m; ++j) {
+    for (int i = 0; i <= m; ++i) {
+      const Vec3 q = box_point(f, sq.size, -1.0 + 2.0 * i / m, -1.0 + 2.0 * j / m);
+      out[std::size_t(j) * (m + 1) + i] = detail::project_to_surface_local(q, sq.size, sq.e1, sq.e2);
+    }
+  }
+}
+
+/// Area of lattice cell (i, j) of a projected lattice of grid size m: its two triangles.
+double cell_area(const std::vector<Vec3>& lat, int m, int i, int j) {
+  const std::size_t w = std::size_t(m) + 1;
+  const Vec3& p00 = lat[std::size_t(j) * w + i];
+  const Vec3& p10 = lat[std::size_t(j) * w + i + 1];
+  const Vec3& p01 = lat[std::size_t(j + 1) * w + i];
+  const Vec3& p11 = lat[std::size_t(j + 1) * w + i + 1];
+  return triangle_area(p00, p10, p11) + triangle_area(p00, p11, p01);
+}
+
+/// The sampler's grid size: from 16, doubled (up to 1024) until every cell of the six projected
+/// faces holds at most half a sample's share of the area; `total` is the area at that size (m²).
+int sampling_grid(const Superquadric& sq, std::size_t n, double& total) {
+  std::vector<Vec3> lattice;
+  int m = 16;
+  for (;; m *= 2) {
+    total = 0.0;
+    double largest = 0.0;
+    for (int face = 0; face < 6; ++face) {
+      projected_lattice(sq, box_face(face), m, lattice);
+      for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < m; ++i) {
+          const double a = cell_area(lattice, m, i, j);
+          total += a;
+          largest = std::max(largest, a);
+        }
+      }
+    }
+    if (largest <= 0.5 * total / static_cast<double>(n) || m >= 1024) break;
+  }
+  return m;
+}
+
+/// Appends the surface point over SQ-frame box point q and its outward normal, world frame
+/// (R = the pose's rotation).
+void add_sample(const Superquadric& sq, const Eigen::Matrix3d& R, const Vec3& q, Cloud& cloud) {
+  const Vec3 x = detail::project_to_surface_local(q, sq.size, sq.e1, sq.e2);
+  cloud.points.push_back(sq.world_T_sq * x);
+  cloud.normals.push_back((R * detail::gradient_direction_local(x, sq.size, sq.e1, sq.e2)).normalized());
+}
+
+/// Systematic resampling along the Hilbert order of each face's cells at grid size m: sample k
+/// sits in the cell whose cumulative area interval contains (k + ½)·total/n.
+Cloud hilbert_resample(const Superquadric& sq, std::size_t n, int m, double total) {
+  Cloud cloud;
+  cloud.points.reserve(n);
+  cloud.normals.reserve(n);
+  std::vector<Vec3> lattice;
+  const double step = total / static_cast<double>(n);
+  const Eigen::Matrix3d R = sq.world_T_sq.linear();
+  double cumulative = 0.0;
+  std::size_t k = 0;
+  for (int face = 0; face < 6 && k < n; ++face) {
+    const BoxFace f = box_face(face);
+    projected_lattice(sq, f, m, lattice);
+    const std::int64_t cells = std::int64_t(m) * m;
+    for (std::int64_t d = 0; d < cells && k < n; ++d) {
+      int i = 0, j = 0;
+      hilbert_d2xy(m, d, i, j);
+      cumulative += cell_area(lattice, m, i, j);
+      while (k < n && (static_cast<double>(k) + 0.5) * step < cumulative) {
+        add_sample(sq, R, box_point(f, sq.size, -1.0 + (2.0 * i + 1.0) / m, -1.0 + (2.0 * j + 1.0) / m), cloud);
+        ++k;
+      }
+    }
+  }
+  // Rounding of the running sum can leave the last sample(s) unplaced: put them in the last cell.
+  for (; k < n; ++k) add_sample(sq, R, box_point(box_face(5), sq.size, 1.0 - 1.0 / m, 1.0 - 1.0 / m), cloud);
+  return cloud;
+}
+
 }  // namespace
 
 namespace detail {
@@ -177,85 +259,9 @@ Vec3 superquadric_normal(const Superquadric& sq, const Vec3& p_world) {
 Cloud sample_superquadric(const Superquadric& sq, std::size_t n) {
   check_shape(sq, "sample_superquadric");
   if (n == 0) throw std::invalid_argument("sample_superquadric: n must be > 0");
-
-  // Lattice of one box face at grid size m, projected onto the surface ((m+1)² points).
-  const auto projected_lattice = [&](const BoxFace& f, int m, std::vector<Vec3>& out) {
-    out.resize(std::size_t(m + 1) * (m + 1));
-    for (int j = 0; j <= m; ++j) {
-      for (int i = 0; i <= m; ++i) {
-        const Vec3 q = box_point(f, sq.size, -1.0 + 2.0 * i / m, -1.0 + 2.0 * j / m);
-        out[std::size_t(j) * (m + 1) + i] =
-            detail::project_to_surface_local(q, sq.size, sq.e1, sq.e2);
-      }
-    }
-  };
-  const auto cell_area = [](const std::vector<Vec3>& lat, int m, int i, int j) {
-    const std::size_t w = std::size_t(m) + 1;
-    const Vec3& p00 = lat[std::size_t(j) * w + i];
-    const Vec3& p10 = lat[std::size_t(j) * w + i + 1];
-    const Vec3& p01 = lat[std::size_t(j + 1) * w + i];
-    const Vec3& p11 = lat[std::size_t(j + 1) * w + i + 1];
-    return triangle_area(p00, p10, p11) + triangle_area(p00, p11, p01);
-  };
-
-  // Refine the grid until every cell holds at most half a sample's share of the area.
-  std::vector<Vec3> lattice;
-  int m = 16;
   double total = 0.0;
-  for (;; m *= 2) {
-    total = 0.0;
-    double largest = 0.0;
-    for (int face = 0; face < 6; ++face) {
-      projected_lattice(box_face(face), m, lattice);
-      for (int j = 0; j < m; ++j) {
-        for (int i = 0; i < m; ++i) {
-          const double a = cell_area(lattice, m, i, j);
-          total += a;
-          largest = std::max(largest, a);
-        }
-      }
-    }
-    if (largest <= 0.5 * total / static_cast<double>(n) || m >= 1024) break;
-  }
-
-  // Systematic resampling along the Hilbert order: sample k sits in the cell whose cumulative
-  // area interval contains (k + ½)·total/n.
-  Cloud cloud;
-  cloud.points.reserve(n);
-  cloud.normals.reserve(n);
-  const double step = total / static_cast<double>(n);
-  const Eigen::Matrix3d R = sq.world_T_sq.linear();
-  double cumulative = 0.0;
-  std::size_t k = 0;
-  for (int face = 0; face < 6 && k < n; ++face) {
-    const BoxFace f = box_face(face);
-    projected_lattice(f, m, lattice);
-    const std::int64_t cells = std::int64_t(m) * m;
-    for (std::int64_t d = 0; d < cells && k < n; ++d) {
-      int i = 0, j = 0;
-      hilbert_d2xy(m, d, i, j);
-      cumulative += cell_area(lattice, m, i, j);
-      while (k < n && (static_cast<double>(k) + 0.5) * step < cumulative) {
-        const Vec3 q = box_point(f, sq.size, -1.0 + (2.0 * i + 1.0) / m, -1.0 + (2.0 * j + 1.0) / m);
-        const Vec3 x = detail::project_to_surface_local(q, sq.size, sq.e1, sq.e2);
-        cloud.points.push_back(sq.world_T_sq * x);
-        cloud.normals.push_back(
-            (R * detail::gradient_direction_local(x, sq.size, sq.e1, sq.e2)).normalized());
-        ++k;
-      }
-    }
-  }
-  // Rounding of the running sum can leave the last sample(s) unplaced: put them in the last cell.
-  while (k < n) {
-    const BoxFace f = box_face(5);
-    const Vec3 q = box_point(f, sq.size, 1.0 - 1.0 / m, 1.0 - 1.0 / m);
-    const Vec3 x = detail::project_to_surface_local(q, sq.size, sq.e1, sq.e2);
-    cloud.points.push_back(sq.world_T_sq * x);
-    cloud.normals.push_back(
-        (R * detail::gradient_direction_local(x, sq.size, sq.e1, sq.e2)).normalized());
-    ++k;
-  }
-  return cloud;
+  const int m = sampling_grid(sq, n, total);
+  return hilbert_resample(sq, n, m, total);
 }
 
 Mesh mesh_superquadric(const Superquadric& sq, int resolution) {

@@ -2,6 +2,8 @@
 // ICRA 2015 paper), with a sub-grid refinement of our own. See symmetry.hpp for the method.
 #include "completion/symmetry/symmetry.hpp"
 
+#include "completion/symmetry/symmetry_search.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -17,6 +19,10 @@
 
 namespace symgrasp::completion {
 namespace {
+
+using symmetry_search::Candidate;
+using symmetry_search::Frame;
+using symmetry_search::Score;
 
 /// δ1 contribution of a mirrored point behind the camera, or of any point when the mask is empty.
 constexpr double kFarPx = 1e4;
@@ -51,24 +57,6 @@ void check_intrinsics(const Intrinsics& K, const char* who) {
 }
 
 inline int nearest_pixel(double x) { return static_cast<int>(std::floor(x + 0.5)); }
-
-/// Scores of one candidate plane.
-struct Score {
-  double delta1 = 0.0;   ///< px
-  double delta2 = 0.0;   ///< m
-  double energy = 0.0;   ///< px per mirrored point (refinement objective)
-  int off_mask = 0, in_mask = 0, in_front = 0;
-  bool rejected(const SymmetryOptions& o) const {
-    return !(delta1 < o.reject_delta1_px) || !(delta2 < o.reject_delta2);
-  }
-  bool accepted(const SymmetryOptions& o) const {
-    return !rejected(o) && delta1 < o.accept_delta1_px;
-  }
-  /// How far past the rejection thresholds (< 1: not rejected).
-  double badness(const SymmetryOptions& o) const {
-    return std::max(delta1 / o.reject_delta1_px, delta2 / o.reject_delta2);
-  }
-};
 
 /// The observation a mirrored cloud is checked against: the cloud in the camera frame, the depth
 /// image, the mask and the mask's distance transform over a region of interest.
@@ -227,74 +215,6 @@ class Scorer {
   static constexpr std::uint8_t kFree = 0, kMask = 1, kUnknown = 2;
 };
 
-/// Candidate planes are parameterized by heading θ (rotation of the initial normal n0 about up)
-/// and offset o (metres from the centroid c along the normal, away from the camera).
-struct Frame {
-  Vec3 up, c, n0, side;  // side = up × n0
-  Plane plane(double theta, double offset) const {
-    Plane p;
-    p.normal = (std::cos(theta) * n0 + std::sin(theta) * side).normalized();
-    p.offset = -p.normal.dot(c) - offset;
-    return p;
-  }
-};
-
-Frame initial_frame(const View& view) {
-  Frame f;
-  f.up = view.table.normal.normalized();
-  const double d_table = view.table.offset / view.table.normal.norm();
-  const Vec3 e1 = f.up.unitOrthogonal();
-  const Vec3 e2 = f.up.cross(e1);
-  // PCA of the cloud's projection onto the table, in (e1, e2) coordinates.
-  Vec2 mean = Vec2::Zero();
-  for (const Vec3& p : view.cloud.points) mean += Vec2(p.dot(e1), p.dot(e2));
-  mean /= double(view.cloud.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Vec3& p : view.cloud.points) {
-    const Vec2 q = Vec2(p.dot(e1), p.dot(e2)) - mean;
-    cov += q * q.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  const Vec2 minor2 = eig.eigenvectors().col(0), major2 = eig.eigenvectors().col(1);
-  const Vec3 minor_axis = (minor2.x() * e1 + minor2.y() * e2).normalized();
-  const Vec3 major_axis = (major2.x() * e1 + major2.y() * e2).normalized();
-  f.c = mean.x() * e1 + mean.y() * e2 - d_table * f.up;  // on the table plane
-  // Horizontal viewing ray from the viewpoint to c.
-  Vec3 ray = f.c - view.viewpoint();
-  ray -= ray.dot(f.up) * f.up;
-  if (ray.norm() > 1e-9) {
-    ray.normalize();
-    // The symmetry line is the axis most perpendicular to the ray; the normal is the other one.
-    f.n0 = std::abs(major_axis.dot(ray)) > std::abs(minor_axis.dot(ray)) ? major_axis : minor_axis;
-    if (f.n0.dot(ray) < 0.0) f.n0 = -f.n0;
-  } else {
-    // Camera straight above c: the plane contains the major axis. Sign: deterministic.
-    f.n0 = minor_axis;
-    int k = 0;
-    f.n0.cwiseAbs().maxCoeff(&k);
-    if (f.n0[k] < 0.0) f.n0 = -f.n0;
-  }
-  f.side = f.up.cross(f.n0);
-  return f;
-}
-
-/// Bohg et al.'s choice between two candidates: a is better than b.
-bool better(const Score& a, const Score& b, const SymmetryOptions& o) {
-  const bool ra = a.rejected(o), rb = b.rejected(o);
-  if (ra != rb) return !ra;
-  if (ra) {
-    if (a.badness(o) != b.badness(o)) return a.badness(o) < b.badness(o);
-    return a.delta1 < b.delta1;
-  }
-  const bool aa = a.accepted(o), ab = b.accepted(o);
-  if (aa != ab) return aa;
-  if (aa) {
-    if (a.delta2 != b.delta2) return a.delta2 < b.delta2;
-    return a.delta1 < b.delta1;
-  }
-  return a.delta1 < b.delta1;
-}
-
 /// `input` itself when it has an image (checked), else `storage` filled with a virtual one.
 const View& prepared_view(const View& input, const SymmetryOptions& options, View& storage) {
   const bool has_image = input.has_image();
@@ -370,6 +290,147 @@ View with_virtual_image(const View& view, const Intrinsics& K, int splat_radius_
   return out;
 }
 
+namespace symmetry_search {
+
+bool better(const Score& a, const Score& b, const SymmetryOptions& o) {
+  const bool ra = a.rejected(o), rb = b.rejected(o);
+  if (ra != rb) return !ra;
+  if (ra) {
+    if (a.badness(o) != b.badness(o)) return a.badness(o) < b.badness(o);
+    return a.delta1 < b.delta1;
+  }
+  const bool aa = a.accepted(o), ab = b.accepted(o);
+  if (aa != ab) return aa;
+  if (aa) {
+    if (a.delta2 != b.delta2) return a.delta2 < b.delta2;
+    return a.delta1 < b.delta1;
+  }
+  return a.delta1 < b.delta1;
+}
+
+Frame initial_frame(const View& view) {
+  Frame f;
+  f.up = view.table.normal.normalized();
+  const double d_table = view.table.offset / view.table.normal.norm();
+  const Vec3 e1 = f.up.unitOrthogonal();
+  const Vec3 e2 = f.up.cross(e1);
+  // PCA of the cloud's projection onto the table, in (e1, e2) coordinates.
+  Vec2 mean = Vec2::Zero();
+  for (const Vec3& p : view.cloud.points) mean += Vec2(p.dot(e1), p.dot(e2));
+  mean /= double(view.cloud.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Vec3& p : view.cloud.points) {
+    const Vec2 q = Vec2(p.dot(e1), p.dot(e2)) - mean;
+    cov += q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Vec2 minor2 = eig.eigenvectors().col(0), major2 = eig.eigenvectors().col(1);
+  const Vec3 minor_axis = (minor2.x() * e1 + minor2.y() * e2).normalized();
+  const Vec3 major_axis = (major2.x() * e1 + major2.y() * e2).normalized();
+  f.c = mean.x() * e1 + mean.y() * e2 - d_table * f.up;  // on the table plane
+  // Horizontal viewing ray from the viewpoint to c.
+  Vec3 ray = f.c - view.viewpoint();
+  ray -= ray.dot(f.up) * f.up;
+  if (ray.norm() > 1e-9) {
+    ray.normalize();
+    // The symmetry line is the axis most perpendicular to the ray; the normal is the other one.
+    f.n0 = std::abs(major_axis.dot(ray)) > std::abs(minor_axis.dot(ray)) ? major_axis : minor_axis;
+    if (f.n0.dot(ray) < 0.0) f.n0 = -f.n0;
+  } else {
+    // Camera straight above c: the plane contains the major axis. Sign: deterministic.
+    f.n0 = minor_axis;
+    int k = 0;
+    f.n0.cwiseAbs().maxCoeff(&k);
+    if (f.n0[k] < 0.0) f.n0 = -f.n0;
+  }
+  f.side = f.up.cross(f.n0);
+  return f;
+}
+
+Candidate grid_search(const Frame& frame, const SymmetryOptions& options, const PlaneScorer& score) {
+  const double range = options.heading_range_deg * kPi / 180.0;
+  const double heading_step = options.headings > 1 ? 2.0 * range / double(options.headings - 1) : 0.0;
+  Candidate best;
+  bool have_best = false;
+  for (int i = 0; i < options.headings; ++i) {
+    const double theta = options.headings > 1 ? -range + i * heading_step : 0.0;
+    for (int j = 0; j < options.offsets; ++j) {
+      const double offset = j * options.offset_step;
+      const Score s = score(frame.plane(theta, offset));
+      if (!have_best || better(s, best.score, options)) {
+        best.score = s;
+        best.theta = theta;
+        best.offset = offset;
+        have_best = true;
+      }
+    }
+  }
+  return best;
+}
+
+Candidate refine_candidate(const Frame& frame, const SymmetryOptions& options, const PlaneScorer& score,
+                           Candidate start) {
+  const double range = options.heading_range_deg * kPi / 180.0;
+  Candidate best = start;
+  const bool keep_accepted = best.score.accepted(options);
+  const double offset_lo = -options.offset_step;
+  const double offset_hi = options.offsets * options.offset_step;
+  double h_theta = options.refine_heading_step_deg * kPi / 180.0;
+  double h_offset = options.refine_offset_step;
+  int halvings = 0, evaluations = 0;
+  static constexpr std::array<std::array<int, 2>, 8> kNeighbours{
+      {{-1, 0}, {1, 0}, {0, -1}, {0, 1}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}}};
+  while (evaluations < options.refine_max_evaluations) {
+    bool moved = false;
+    Candidate next = best;
+    for (const auto& k : kNeighbours) {
+      if (evaluations >= options.refine_max_evaluations) break;
+      const double theta = best.theta + k[0] * h_theta;
+      const double offset = best.offset + k[1] * h_offset;
+      if (theta < -range - 1e-12 || theta > range + 1e-12 || offset < offset_lo - 1e-12 ||
+          offset > offset_hi + 1e-12)
+        continue;
+      const Score s = score(frame.plane(theta, offset));
+      ++evaluations;
+      if (s.rejected(options) || (keep_accepted && !s.accepted(options))) continue;
+      if (s.energy < next.score.energy) {
+        next.score = s;
+        next.theta = theta;
+        next.offset = offset;
+        moved = true;
+      }
+    }
+    if (moved) {
+      best = next;
+    } else {
+      if (halvings >= options.refine_halvings) break;
+      h_theta *= 0.5;
+      h_offset *= 0.5;
+      ++halvings;
+    }
+  }
+  return best;
+}
+
+Cloud mirror_cloud(const Cloud& cloud, const Plane& plane, const InFront& in_front) {
+  Cloud mirrored;
+  const Vec3 n = plane.normal;
+  const bool normals = cloud.has_normals();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Vec3& p = cloud.points[i];
+    const Vec3 q = p - 2.0 * plane.signed_distance(p) * n;
+    if (in_front(q)) continue;
+    mirrored.points.push_back(q);
+    if (normals) {
+      const Vec3& m = cloud.normals[i];
+      mirrored.normals.push_back(m - 2.0 * n.dot(m) * n);
+    }
+  }
+  return mirrored;
+}
+
+}  // namespace symmetry_search
+
 SymmetryResult find_symmetry(const View& input, const SymmetryOptions& options) {
   const Stopwatch watch;
   check_options(options);
@@ -383,104 +444,31 @@ SymmetryResult find_symmetry(const View& input, const SymmetryOptions& options) 
 
   View virtual_view;
   const View& view = prepared_view(input, options, virtual_view);
-
   const Scorer scorer(view, input.has_image() ? options.unknown_margin_px : 0,
                       options.unknown_weight);
-  const Frame frame = initial_frame(view);
-  const double range = options.heading_range_deg * kPi / 180.0;
-  const double heading_step = options.headings > 1 ? 2.0 * range / double(options.headings - 1) : 0.0;
+  const symmetry_search::PlaneScorer score = [&](const Plane& plane) {
+    ++result.candidates;
+    return scorer.score(plane);
+  };
+  const Frame frame = symmetry_search::initial_frame(view);
 
-  // Grid search.
-  double best_theta = 0.0, best_offset = 0.0;
-  Score best;
-  bool have_best = false;
-  for (int i = 0; i < options.headings; ++i) {
-    const double theta = options.headings > 1 ? -range + i * heading_step : 0.0;
-    for (int j = 0; j < options.offsets; ++j) {
-      const double offset = j * options.offset_step;
-      const Score s = scorer.score(frame.plane(theta, offset));
-      ++result.candidates;
-      if (!have_best || better(s, best, options)) {
-        best = s;
-        best_theta = theta;
-        best_offset = offset;
-        have_best = true;
-      }
-    }
-  }
+  Candidate best = symmetry_search::grid_search(frame, options, score);
   result.initial_plane = frame.plane(0.0, 0.0);
-  result.grid_plane = frame.plane(best_theta, best_offset);
-  result.grid_delta1_px = best.delta1;
-  result.grid_delta2 = best.delta2;
-  result.found = !best.rejected(options);
+  result.grid_plane = frame.plane(best.theta, best.offset);
+  result.grid_delta1_px = best.score.delta1;
+  result.grid_delta2 = best.score.delta2;
+  result.found = !best.score.rejected(options);
+  if (options.refine && result.found) best = symmetry_search::refine_candidate(frame, options, score, best);
+  result.plane = frame.plane(best.theta, best.offset);
+  result.delta1_px = best.score.delta1;
+  result.delta2 = best.score.delta2;
 
-  // Sub-grid refinement: pattern search on the consistency energy, staying un-rejected (and
-  // accepted when the grid winner was).
-  if (options.refine && result.found) {
-    const bool keep_accepted = best.accepted(options);
-    const double offset_lo = -options.offset_step;
-    const double offset_hi = options.offsets * options.offset_step;
-    double h_theta = options.refine_heading_step_deg * kPi / 180.0;
-    double h_offset = options.refine_offset_step;
-    int halvings = 0, evaluations = 0;
-    static constexpr std::array<std::array<int, 2>, 8> kNeighbours{
-        {{-1, 0}, {1, 0}, {0, -1}, {0, 1}, {-1, -1}, {-1, 1}, {1, -1}, {1, 1}}};
-    while (evaluations < options.refine_max_evaluations) {
-      bool moved = false;
-      double next_theta = best_theta, next_offset = best_offset;
-      Score next = best;
-      for (const auto& k : kNeighbours) {
-        if (evaluations >= options.refine_max_evaluations) break;
-        const double theta = best_theta + k[0] * h_theta;
-        const double offset = best_offset + k[1] * h_offset;
-        if (theta < -range - 1e-12 || theta > range + 1e-12 || offset < offset_lo - 1e-12 ||
-            offset > offset_hi + 1e-12)
-          continue;
-        const Score s = scorer.score(frame.plane(theta, offset));
-        ++evaluations;
-        ++result.candidates;
-        if (s.rejected(options) || (keep_accepted && !s.accepted(options))) continue;
-        if (s.energy < next.energy) {
-          next = s;
-          next_theta = theta;
-          next_offset = offset;
-          moved = true;
-        }
-      }
-      if (moved) {
-        best = next;
-        best_theta = next_theta;
-        best_offset = next_offset;
-      } else {
-        if (halvings >= options.refine_halvings) break;
-        h_theta *= 0.5;
-        h_offset *= 0.5;
-        ++halvings;
-      }
-    }
-  }
-
-  result.plane = frame.plane(best_theta, best_offset);
-  result.delta1_px = best.delta1;
-  result.delta2 = best.delta2;
-
-  // Mirror, dropping points that lie in front of the measured surface.
-  const Vec3 n = result.plane.normal;
-  const bool normals = input.cloud.has_normals();
-  for (std::size_t i = 0; i < input.cloud.size(); ++i) {
-    const Vec3& p = input.cloud.points[i];
-    const Vec3 q = p - 2.0 * result.plane.signed_distance(p) * n;
-    if (scorer.in_front(q, options.front_tolerance)) continue;
-    result.mirrored.points.push_back(q);
-    if (normals) {
-      const Vec3& m = input.cloud.normals[i];
-      result.mirrored.normals.push_back(m - 2.0 * n.dot(m) * n);
-    }
-  }
+  result.mirrored = symmetry_search::mirror_cloud(
+      input.cloud, result.plane, [&](const Vec3& q) { return scorer.in_front(q, options.front_tolerance); });
   result.completed = input.cloud;
   result.completed.points.insert(result.completed.points.end(), result.mirrored.points.begin(),
                                  result.mirrored.points.end());
-  if (normals)
+  if (input.cloud.has_normals())
     result.completed.normals.insert(result.completed.normals.end(), result.mirrored.normals.begin(),
                                     result.mirrored.normals.end());
   else

@@ -11,7 +11,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -510,6 +512,76 @@ TEST(Fit, TableContactPinsTheBottomOfATopView) {
   RecordProperty("centre_error_contact_mm", std::to_string(contact_error * 1e3));
   EXPECT_NEAR(lowest_z(contact.shape), 0.0, 0.001);
   EXPECT_LT(contact_error, free_error);
+}
+
+// Fit step 1: the start frames are proper rotations, no two the same family, and their z axes are
+// the shape's own axes (a box-like shape standing upright, its half-axes 2, 5 and 9 cm all
+// different, so PCA of its full surface finds them). With `up` the first frame stands z up with x
+// along the longer horizontal axis; with permutations every one of the three axes is tried as z.
+TEST(FitSteps, InitialFramesAreDistinctRotationsOnTheShapesAxes) {
+  const Superquadric sq = make_sq({0.02, 0.05, 0.09}, 0.3, 0.3, make_pose(0.0, 0.0, 0.6, Vec3(0.3, -0.1, 0.09)));
+  const std::vector<Vec3> pts = sample_superquadric(sq, 4000).points;
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : pts) centroid += p;
+  centroid /= double(pts.size());
+  const Eigen::Matrix3d axes = sq.world_T_sq.linear();
+  const auto axis_of = [&](const Vec3& z) {  // which of the shape's axes z is (−1: none)
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(z.dot(axes.col(k))) > 0.999) return k;
+    return -1;
+  };
+  for (const bool permutations : {true, false})
+    for (const bool with_up : {true, false}) {
+      SuperquadricOptions o = options_for(pts);
+      o.try_permutations = permutations;
+      if (!with_up) o.up = std::nullopt;
+      const std::vector<Eigen::Matrix3d> frames = detail::initial_frames(pts, centroid, o);
+      SCOPED_TRACE(::testing::Message() << "permutations " << permutations << ", up " << with_up);
+      ASSERT_EQ(frames.size(), permutations ? 3u : 1u);
+      std::vector<int> z_axes;
+      for (const Eigen::Matrix3d& R : frames) {
+        EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+        EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+        z_axes.push_back(axis_of(R.col(2)));
+        EXPECT_GE(z_axes.back(), 0) << "z is not one of the shape's axes";
+      }
+      std::sort(z_axes.begin(), z_axes.end());
+      if (permutations) EXPECT_EQ(z_axes, (std::vector<int>{0, 1, 2}));
+      else EXPECT_EQ(z_axes.front(), 2) << "z the up axis, which is also the longest";
+      if (with_up) {
+        EXPECT_GT(frames.front().col(2).dot(Vec3::UnitZ()), 0.999);
+        EXPECT_EQ(axis_of(frames.front().col(0)), 1) << "x along the longer horizontal half-axis (5 cm)";
+      }
+    }
+}
+
+// Fit step 2: which points each voxel scale fits. A 10 × 10 × 10 lattice of 1 mm spacing, offset by
+// half a spacing so that no point lies on a voxel face: 2 mm voxels hold 125 centroids, 5 mm ones 8
+// (too few before the last scale: skipped; at the last: the full cloud), 0.97 mm ones every point
+// (more than 80 %: skipped before the last); the budget keeps max_points evenly spaced points.
+TEST(FitSteps, ScalePointsSkipsUselessScalesAndKeepsTheBudget) {
+  std::vector<Vec3> lattice;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) lattice.emplace_back((i + 0.5) * 0.001, (j + 0.5) * 0.001, (k + 0.5) * 0.001);
+  SuperquadricOptions o;
+  std::ostringstream log;
+  const auto at = [&](double scale, bool last) { return detail::scale_points(lattice, scale, last, o, log); };
+  const auto coarse = at(0.002, false);
+  ASSERT_TRUE(coarse);
+  EXPECT_EQ(coarse->size(), 125u);
+  EXPECT_FALSE(at(0.005, false)) << "8 centroids are fewer than 2 x 11 parameters";
+  EXPECT_FALSE(at(0.00097, false)) << "a scale keeping every point is skipped before the last";
+  const auto last = at(0.005, true);
+  ASSERT_TRUE(last);
+  EXPECT_EQ(*last, lattice) << "the last scale falls back on the full cloud";
+  o.max_points = 300;
+  const auto budget = at(0.0, true);
+  ASSERT_TRUE(budget);
+  EXPECT_EQ(*budget, evenly_spaced(lattice, 300));
+  EXPECT_NE(log.str().find("(skipped);"), std::string::npos);
+  EXPECT_NE(log.str().find("(too few: full cloud instead)"), std::string::npos);
+  EXPECT_NE(log.str().find("(300 kept)"), std::string::npos);
 }
 
 TEST(Fit, RejectsBadInputs) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "completion/symmetry/symmetry.hpp"
+#include "completion/symmetry/symmetry_search.hpp"
 #include "core/core.hpp"
 #include "io/io.hpp"
 #include "perception/perception.hpp"
@@ -408,6 +409,146 @@ TEST(Symmetry, EdgeCasesAndInvalidOptions) {
   const SymmetryResult single = find_symmetry(one);
   EXPECT_EQ(single.candidates >= 17 * 11, true);
   EXPECT_TRUE(std::isfinite(single.plane.offset));
+}
+
+// The search's steps on a synthetic score with a known answer. The frame: up z, centroid at the
+// origin, n0 = x, so candidate (θ, o) is the plane with normal (cos θ, sin θ, 0) at offset −o.
+namespace steps {
+
+using namespace symgrasp::completion::symmetry_search;
+
+Frame xy_frame() {
+  Frame f;
+  f.up = Vec3::UnitZ();
+  f.c = Vec3::Zero();
+  f.n0 = Vec3::UnitX();
+  f.side = f.up.cross(f.n0);
+  return f;
+}
+
+/// The (θ, o) a plane of xy_frame() stands for.
+std::pair<double, double> heading_offset(const Plane& p) { return {std::atan2(p.normal.y(), p.normal.x()), -p.offset}; }
+
+/// An accepted score whose δ2 and energy grow with the distance (in steps) from (θ*, o*).
+Score bowl(const Plane& p, double theta_star, double offset_star) {
+  const auto [theta, offset] = heading_offset(p);
+  const double d = std::hypot((theta - theta_star) / (5.0 * kDeg), (offset - offset_star) / 0.005);
+  Score s;
+  s.delta1 = 1.0;
+  s.delta2 = 1e-4 * d;
+  s.energy = d * d;
+  return s;
+}
+
+}  // namespace steps
+
+// Grid search (steps 2-4): every grid candidate is scored once, headings from −range up and offsets
+// from 0 up, and the winner is the candidate of least δ2 among the accepted ones: the grid point
+// nearest the bowl's bottom.
+TEST(SymmetrySteps, GridSearchScoresEveryCandidateAndKeepsTheBest) {
+  using namespace steps;
+  SymmetryOptions o;
+  o.headings = 5;            // −40°, −20°, 0°, 20°, 40°
+  o.heading_range_deg = 40.0;
+  o.offsets = 4;             // 0, 1, 2, 3 cm
+  o.offset_step = 0.01;
+  std::vector<std::pair<double, double>> seen;
+  const Candidate c = grid_search(xy_frame(), o, [&](const Plane& p) {
+    seen.push_back(heading_offset(p));
+    return bowl(p, 23.0 * kDeg, 0.012);
+  });
+  ASSERT_EQ(seen.size(), 20u);
+  for (std::size_t k = 1; k < seen.size(); ++k)
+    EXPECT_TRUE(seen[k - 1].first < seen[k].first - 1e-9 ||
+                (std::abs(seen[k - 1].first - seen[k].first) < 1e-9 && seen[k - 1].second < seen[k].second))
+        << "candidate " << k << " out of grid order";
+  EXPECT_NEAR(c.theta, 20.0 * kDeg, 1e-12);
+  EXPECT_NEAR(c.offset, 0.01, 1e-12);
+  EXPECT_TRUE(c.score.accepted(o));
+}
+
+// Grid search: when every candidate is rejected, the least bad one wins (step 4's fallback).
+TEST(SymmetrySteps, GridSearchAllRejectedKeepsTheLeastBad) {
+  using namespace steps;
+  SymmetryOptions o;
+  o.headings = 3;
+  o.offsets = 3;
+  const Candidate c = grid_search(xy_frame(), o, [&](const Plane& p) {
+    Score s = bowl(p, 0.0, 2.0 * o.offset_step);
+    s.delta1 = o.reject_delta1_px * (2.0 + s.energy);  // rejected everywhere, least at the bottom
+    return s;
+  });
+  EXPECT_TRUE(c.score.rejected(o));
+  EXPECT_NEAR(c.theta, 0.0, 1e-12);
+  EXPECT_NEAR(c.offset, 2.0 * o.offset_step, 1e-12);
+}
+
+// Refinement (step 5): from a grid point, the pattern search reaches the bottom of a smooth energy
+// between grid points to within its last step, never raising the energy.
+TEST(SymmetrySteps, RefinementDescendsToTheEnergyMinimum) {
+  using namespace steps;
+  SymmetryOptions o;
+  o.refine_halvings = 6;
+  o.refine_max_evaluations = 1000;
+  const double theta_star = 3.3 * kDeg, offset_star = 0.0137;
+  const PlaneScorer score = [&](const Plane& p) { return bowl(p, theta_star, offset_star); };
+  Candidate start;
+  start.theta = 0.0;
+  start.offset = 0.01;
+  start.score = score(xy_frame().plane(start.theta, start.offset));
+  const Candidate r = refine_candidate(xy_frame(), o, score, start);
+  EXPECT_LE(r.score.energy, start.score.energy);
+  const double last_theta = o.refine_heading_step_deg * kDeg / 64.0, last_offset = o.refine_offset_step / 64.0;
+  EXPECT_NEAR(r.theta, theta_star, last_theta);
+  EXPECT_NEAR(r.offset, offset_star, last_offset);
+}
+
+// Refinement: a move never enters a rejected candidate, nor leaves acceptance when the start was
+// accepted, however much lower the energy there.
+TEST(SymmetrySteps, RefinementStaysAccepted) {
+  using namespace steps;
+  SymmetryOptions o;
+  const PlaneScorer score = [&](const Plane& p) {
+    Score s = bowl(p, 0.0, 0.03);
+    if (heading_offset(p).second > 0.012) s.delta1 = o.accept_delta1_px + 1.0;  // not accepted past 1.2 cm
+    return s;
+  };
+  Candidate start;
+  start.offset = 0.01;
+  start.score = score(xy_frame().plane(0.0, 0.01));
+  ASSERT_TRUE(start.score.accepted(o));
+  const Candidate r = refine_candidate(xy_frame(), o, score, start);
+  EXPECT_TRUE(r.score.accepted(o));
+  EXPECT_LE(r.offset, 0.012);
+  EXPECT_GT(r.offset, 0.01);  // it did move toward the minimum, up to the boundary
+}
+
+// Mirroring (step 6): each kept point and its image are equidistant from the plane on opposite
+// sides, normals are reflected, mirroring twice gives the cloud back, and dropped points are gone.
+TEST(SymmetrySteps, MirrorCloudReflectsAndDrops) {
+  using namespace steps;
+  Cloud c;
+  c.points = {Vec3(0.1, 0.02, 0.03), Vec3(-0.05, 0.01, 0.2), Vec3(0.3, -0.2, 0.0)};
+  c.normals = {Vec3(1, 0, 0), Vec3(0, 0.6, 0.8), Vec3(0, -1, 0)};
+  Plane plane = xy_frame().plane(30.0 * kDeg, 0.02);
+  const Cloud m = mirror_cloud(c, plane, [](const Vec3&) { return false; });
+  ASSERT_EQ(m.points.size(), 3u);
+  ASSERT_EQ(m.normals.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(plane.signed_distance(m.points[i]), -plane.signed_distance(c.points[i]), 1e-14);
+    EXPECT_NEAR(m.normals[i].dot(plane.normal), -c.normals[i].dot(plane.normal), 1e-14);
+  }
+  const Cloud back = mirror_cloud(m, plane, [](const Vec3&) { return false; });
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LT((back.points[i] - c.points[i]).norm(), 1e-14);
+    EXPECT_LT((back.normals[i] - c.normals[i]).norm(), 1e-14);
+  }
+  const Cloud kept = mirror_cloud(c, plane, [](const Vec3& q) { return q.z() > 0.1; });
+  ASSERT_EQ(kept.points.size(), 2u);
+  EXPECT_EQ(kept.points[0], m.points[0]);
+  EXPECT_EQ(kept.points[1], m.points[2]);
+  c.normals.clear();
+  EXPECT_TRUE(mirror_cloud(c, plane, [](const Vec3&) { return false; }).normals.empty());
 }
 
 // The sweep behind the defaults of unknown_margin_px / unknown_weight and the accuracy quoted in
