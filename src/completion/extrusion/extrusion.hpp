@@ -1,26 +1,26 @@
 // symgrasp completion/extrusion: object completion from extrusions (paper §III-B), completion
-// pipeline B. This header holds
-//  - a generic bounded minimizer, dynamic hill climbing (Yuret & de la Maza 1993), and
-//  - rotational extrusion: axis hypotheses from intersected normal lines, a RANSAC line through
-//    them, refinement of the axis by dynamic hill climbing on the paper's eq. 3, and the revolved
-//    (completed) cloud.
-// Linear extrusion lives in its own section below (added separately).
+// pipeline B:
+//  - rotational extrusion (rotational.cpp): axis hypotheses from intersected normal lines, a
+//    RANSAC line through them, refinement of the axis by dynamic hill climbing on the paper's
+//    eq. 3 (hill_climbing.hpp), the profile curve and the revolved (completed) cloud;
+//  - linear extrusion (linear.cpp): the extrusion direction from clustered normals, the
+//    cross-section polygon and the extruded (completed) cloud;
+//  - the choice between them (choice.cpp).
 //
 // Units: metres and radians inside; options given in degrees say so (`_deg`); timings in
 // milliseconds (`_ms`). Every random draw comes from the caller's RandomStream
 // (docs/CONVENTIONS.md §5): the same stream key gives the same result.
 //
 // References
-//  - D. Yuret and M. de la Maza, "Dynamic hill climbing: overcoming the limitations of optimization
-//    techniques", Second Turkish Symposium on Artificial Intelligence and Neural Networks, 1993.
 //  - M. A. Fischler and R. C. Bolles, "Random sample consensus: a paradigm for model fitting with
 //    applications to image analysis and automated cartography", CACM 24(6), 1981.
 //  - E. Parzen, "On estimation of a probability density function and mode", Annals of
 //    Mathematical Statistics 33(3), 1962 (the kernel density the paper cites as [20]).
 //  - The paper: "Exploiting Symmetries and Extrusions for Grasping Household Objects", ICRA 2015,
-//    §III-B "Object Completion from Extrusions", eq. 3.
+//    §III-B "Object Completion from Extrusions", eq. 3, Fig. 3 and Fig. 6.
 #pragma once
 
+#include "completion/extrusion/hill_climbing.hpp"
 #include "core/core.hpp"
 
 #include <Eigen/Core>
@@ -32,72 +32,6 @@
 #include <vector>
 
 namespace symgrasp::completion {
-
-// =============================================================================================
-// Dynamic hill climbing (hill_climbing.cpp)
-// =============================================================================================
-
-/// Settings of `dynamic_hill_climbing`. Step lengths and the tolerance are in NORMALIZED units:
-/// every parameter is mapped to [0, 1] over its bounds.
-struct HillClimbingOptions {
-  /// Total number of objective evaluations, restarts included. Default 2000.
-  int max_evaluations = 2000;
-  /// Initial length of every coordinate step vector (normalized units). Default 0.1 (a tenth of
-  /// each parameter's range). Restarts begin with it again.
-  double initial_step = 0.1;
-  /// A climb ends (a local optimum is recorded) when every step vector is shorter than this
-  /// (normalized units). Default 1e-4.
-  double tolerance = 1e-4;
-  /// Factor applied to a step vector that succeeded twice in a row. Default 2.1 (Yuret & de la
-  /// Maza's "double", slightly more so that grow/shrink cycles do not repeat exactly).
-  double grow = 2.1;
-  /// Factor applied to a step vector that failed; the opposite of a successful vector v becomes
-  /// −shrink·v. Default 0.47.
-  double shrink = 0.47;
-  /// Random candidate points drawn for each restart; the one farthest from every recorded optimum
-  /// (largest minimum distance) is taken. Default 3: with many candidates the farthest point is
-  /// nearly always on the box's boundary (maximin), which starves the interior. Measured on
-  /// Shekel-10 with 2000 evaluations over 200 seeds: 16 candidates found the global minimum in
-  /// 62 % of them, 3 in 85 % (without `revisit_radius`); with revisit_radius 0.05, 3 candidates 97 %.
-  int restart_candidates = 3;
-  /// A climb that comes within this distance (normalized units) of a recorded optimum without a
-  /// better value stops early, recording nothing: it is falling into a known basin, and the saved
-  /// evaluations buy more restarts. 0 disables. Default 0.05.
-  double revisit_radius = 0.05;
-  /// Whether to restart at all when a climb converges before the budget is spent. Default true.
-  bool restarts = true;
-};
-
-/// What `dynamic_hill_climbing` found.
-struct HillClimbingResult {
-  Eigen::VectorXd x;     ///< best point found, in the caller's (unnormalized) coordinates
-  double f = 0.0;        ///< objective at `x`
-  int evaluations = 0;   ///< objective evaluations used (<= max_evaluations)
-  int restarts = 0;      ///< climbs started after the first one
-  std::vector<Eigen::VectorXd> optima;  ///< the local optimum of every finished climb (caller's units)
-};
-
-/// \brief Minimizes `f` over the box [lower, upper] by dynamic hill climbing (Yuret & de la Maza
-/// 1993; the refinement step of paper §III-B).
-///
-/// Parameters are normalized to [0, 1]^d. There are 2d + 2 step vectors: ±s·e_i for each
-/// coordinate and a pair (+u, −shrink·u) along u, the sum of the recent successful steps. Each
-/// iteration tries the LONGEST vector v (ties: lowest index): the trial x + v is clamped to the box.
-/// On success x moves there; v grows (×grow) if it also succeeded last time, and its opposite is
-/// set to −shrink·v. On failure v shrinks (×shrink). When every vector is shorter than
-/// `tolerance`, the climb's optimum is recorded and, if budget remains and `restarts` is set, a new
-/// climb starts at the best of `restart_candidates` uniform random points by distance to the
-/// nearest recorded optimum, with fresh steps. Stops after `max_evaluations` evaluations.
-/// \param f objective (to be minimized); called with unnormalized points inside the box.
-/// \param lower, upper box bounds, same size d >= 1, lower < upper componentwise.
-/// \param start first point (clamped into the box).
-/// \param options see HillClimbingOptions.
-/// \param rng stream for the restart candidates only (a run without restarts draws nothing).
-/// \throws std::invalid_argument on mismatched sizes, an empty or inverted box, or a budget < 1.
-HillClimbingResult dynamic_hill_climbing(const std::function<double(const Eigen::VectorXd&)>& f,
-                                         const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                         const Eigen::VectorXd& start,
-                                         const HillClimbingOptions& options, RandomStream& rng);
 
 // =============================================================================================
 // Rotational extrusion (rotational.cpp)
@@ -222,19 +156,21 @@ struct RotationalFit {
   std::vector<Line> trace;
 };
 
-/// \brief Rotational extrusion of a partial cloud (paper §III-B, steps 1–4 below).
+/// \brief Rotational extrusion of a partial cloud (paper §III-B, Fig. 3; steps 1–5 below, each a
+/// function of rotational_steps.hpp).
 ///
 /// 1. Hypotheses: `pairs` random point pairs; each pair's normal lines are intersected (midpoint of
 ///    their shortest connecting segment); near-parallel pairs and long segments are skipped.
 /// 2. Initial axis: RANSAC line through the hypothesis points, then the least-squares (principal
 ///    component) line of its inliers.
 /// 3. Refinement: dynamic hill climbing over the axis' 4 DoF (two tilts of the direction, 2-D
-///    offset) within ±max_tilt_deg, ±max_offset, minimizing `rotational_energy`; with a known
-///    table also from the table normal (`table_start`), keeping the refined axis that explains
-///    more normals (a second start beside the paper's single RANSAC axis).
-/// 4. Profile and completion: the observed points in (r, h) are the profile; a closed curve is
-///    built from them (`profile`), and the points are revolved about the axis into `completed`,
-///    normals revolved too (outward, as the input's).
+///    offset) within ±max_tilt_deg, ±max_offset, minimizing `rotational_energy` (eq. 3); with a
+///    known table also from the table normal (`table_start`), keeping the refined axis that
+///    explains more normals (a second start beside the paper's single RANSAC axis).
+/// 4. Profile: the observed points in (r, h) are the profile; a closed curve is built from them
+///    (`profile`), with a known table continued down to it.
+/// 5. Revolve: the points are revolved about the axis into `completed`, normals revolved too
+///    (outward, as the input's).
 /// \param cloud_with_normals observed points (m) with unit normals facing the sensor (outward).
 /// \param options see RotationalOptions.
 /// \param rng stream for the pair sampling, RANSAC and the refinement's restarts.
@@ -283,12 +219,13 @@ double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, 
 /// do not determine it (fewer than 3 normals off the direction, or all in one plane: a flat face).
 /// The returned point lies in the plane through the origin perpendicular to `direction` (m).
 std::optional<Vec3> axis_point_for_direction(const Cloud& cloud_with_normals, const Vec3& direction);
+
 /// \brief Point counts of the (r, h) grid of eq. 3 for `axis` (bilinear binning, one phase):
 /// width = r cells (r grows to the right), height = h cells (h grows upward, row 0 at the top).
 Image<float> rotational_density(const std::vector<Vec3>& points, const Line& axis, const EnergyGrid& grid);
 
 // =============================================================================================
-// Linear extrusion (linear.cpp) — declarations follow below this line.
+// Linear extrusion (linear.cpp)
 // =============================================================================================
 
 /// Settings of `fit_linear`. Lengths in metres, angles in degrees where the name says so.
@@ -328,7 +265,7 @@ struct LinearOptions {
   double mirror_tolerance = 0.003;
   /// Noise trimming: before the hull, points among the extreme `trim_share` of the projections
   /// along any of 36 directions are left out; the extent along the axis uses the same quantiles.
-  /// Default 0.002 (0 keeps all).
+  /// Default 0.0005 (0 keeps all).
   double trim_share = 0.0005;
   /// Douglas–Peucker simplification tolerance of the completed polygon (m). Default 0.001.
   double simplify = 0.001;
@@ -361,7 +298,8 @@ struct LinearFit {
   double analysis_ms = 0;
 };
 
-/// \brief Linear extrusion of a partial cloud (paper §III-B last paragraphs, Fig. 6).
+/// \brief Linear extrusion of a partial cloud (paper §III-B last paragraphs, Fig. 6; steps 1–4
+/// below, each a function of linear_steps.hpp).
 ///
 /// 1. Votes, in rounds: `pairs` random pairs of the points not yet explained; a pair whose
 ///    normals agree within normal_agreement_deg votes for their mean direction.
@@ -385,13 +323,9 @@ struct LinearFit {
 /// \throws std::invalid_argument for an unknown `profile` mode.
 LinearFit fit_linear(const Cloud& cloud_with_normals, const LinearOptions& options, RandomStream& rng);
 
-}  // namespace symgrasp::completion
-
 // =============================================================================================
-// Choice between rotational, linear and no extrusion (choice.cpp).
+// Choice between rotational, linear and no extrusion (choice.cpp)
 // =============================================================================================
-
-namespace symgrasp::completion {
 
 /// \brief Share of points whose normal lies within `tolerance_deg` of the meridian plane through
 /// the axis and the point: 1 for a noiseless surface of revolution about `axis`. Points within
@@ -401,6 +335,7 @@ namespace symgrasp::completion {
 double rotational_explained(const Cloud& cloud_with_normals, const Line& axis, double tolerance_deg = 10.0,
                             double cap_deg = 0.0);
 
+/// Settings of `choose_extrusion`.
 struct ExtrusionChoiceOptions {
   double min_explained = 0.5;       ///< a kind must explain at least this share of the normals
   double rotational_margin = 0.05;  ///< rotational wins ties within this (a cylinder is also a prism)

@@ -1,7 +1,10 @@
-// Rotational extrusion (paper §III-B, eq. 3): axis hypotheses from
-// intersected normal lines, RANSAC + least-squares initial axis, dynamic-hill-climbing refinement
-// on eq. 3, profile curve and revolved cloud.
+// Rotational extrusion (paper §III-B, Fig. 3, eq. 3): axis hypotheses from intersected normal
+// lines, RANSAC + least-squares initial axis, dynamic-hill-climbing refinement on eq. 3, profile
+// curve and revolved cloud. The steps are declared in rotational_steps.hpp; `fit_rotational`
+// sequences them.
 #include "completion/extrusion/extrusion.hpp"
+
+#include "completion/extrusion/rotational_steps.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <emmintrin.h>
@@ -12,22 +15,11 @@
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace symgrasp::completion {
 namespace {
-
-constexpr double kDeg = kPi / 180.0;
-
-
-/// Direction oriented to +z; a horizontal one to +x, then +y.
-Vec3 oriented(Vec3 d) {
-  d.normalize();
-  const double eps = 1e-12;
-  if (d.z() < -eps || (std::abs(d.z()) <= eps && (d.x() < -eps || (std::abs(d.x()) <= eps && d.y() < 0))))
-    d = -d;
-  return d;
-}
 
 /// Foot of `p` on the line through `a` along unit `d`.
 Vec3 foot(const Vec3& a, const Vec3& d, const Vec3& p) { return a + (p - a).dot(d) * d; }
@@ -42,24 +34,20 @@ std::vector<Vec3> strided(const std::vector<Vec3>& pts, int max_points) {
   return out;
 }
 
-/// Least-squares (principal component) line of `pts`.
-Line pca_line(const std::vector<Vec3>& pts) {
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& p : pts) mean += p;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : pts) cov += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  Line l;
-  l.point = mean;
-  l.direction = oriented(es.eigenvectors().col(2));
-  return l;
+/// Mean of `pts` (summed in order, then divided).
+Vec3 centroid_of(const std::vector<Vec3>& pts) {
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : pts) centroid += p;
+  centroid /= static_cast<double>(pts.size());
+  return centroid;
 }
 
-// Centre height of profile bin b of width `bin` starting at h0.
-double hc_of_bin(double h0, double bin, int b) { return h0 + (b + 0.5) * bin; }
-
-
+/// Whether `q` lies within sqrt(thr2) of the line through `a` along unit `d`.
+bool near_line(const Vec3& q, const Vec3& a, const Vec3& d, double thr2) {
+  const Vec3 v = q - a;
+  const double h = v.dot(d);
+  return v.squaredNorm() - h * h <= thr2;
+}
 
 /// Bilinear (soft) binning of mass `w` at continuous cell coordinate (gr, gh) of the padded
 /// W × H grid `buf` (cell i's centre at i + 0.5); mass on the padding ring is cleared later (it
@@ -166,6 +154,14 @@ Line axis_of(const Eigen::VectorXd& x, const Vec3& c0, const Vec3& d0, const Vec
   l.direction = (d0 + std::tan(x(0)) * e1 + std::tan(x(1)) * e2).normalized();
   l.point = c0 + x(2) * e1 + x(3) * e2;
   return l;
+}
+
+/// The option checks of `fit_rotational` (see its \throws).
+void check_options(const RotationalOptions& opt) {
+  if (opt.energy != "grid" && opt.energy != "kde")
+    throw std::invalid_argument("fit_rotational: energy must be \"grid\" or \"kde\", got \"" + opt.energy + "\"");
+  if (opt.grid_cells < 1 || opt.revolve_segments < 1 || !(opt.profile_bin > 0))
+    throw std::invalid_argument("fit_rotational: grid_cells, revolve_segments and profile_bin must be positive");
 }
 
 }  // namespace
@@ -286,13 +282,443 @@ double rotational_kde_energy(const std::vector<Vec3>& points, const Line& axis, 
   const double n = static_cast<double>(rh.size());
   return -s / (n * n);
 }
+namespace detail {
+
+// ---- 1. Hypotheses -----------------------------------------------------------------------------
+
+std::optional<Vec3> normal_line_intersection(const Vec3& p1, const Vec3& n1, const Vec3& p2, const Vec3& n2,
+                                             double cos_min, double cos_max, double reach, double max_segment) {
+  const double b = n1.dot(n2);  // cosine of the angle between the normals
+  if (b > cos_min || b < cos_max) return std::nullopt;  // near-parallel (or anti-parallel) lines
+  const Vec3 w0 = p1 - p2;
+  const double dd = n1.dot(w0), e = n2.dot(w0), den = 1.0 - b * b;
+  const double t = (b * e - dd) / den, s = (e - b * dd) / den;
+  if (std::abs(t) > reach || std::abs(s) > reach) return std::nullopt;  // meets far outside the object
+  const Vec3 q1 = p1 + t * n1, q2 = p2 + s * n2;
+  if ((q1 - q2).norm() > max_segment) return std::nullopt;
+  return Vec3(0.5 * (q1 + q2));
+}
+
+std::vector<Vec3> axis_hypotheses(const Cloud& cloud, const RotationalOptions& opt, RandomStream& rng) {
+  const std::size_t n = cloud.size();
+  const Box3 box = bounding_box(cloud.points);
+  const double diag = std::max(box.extents().norm(), 1e-3);
+  const double cos_min = std::cos(radians(opt.min_pair_angle_deg));
+  const double cos_max = std::cos(radians(opt.max_pair_angle_deg));
+  std::vector<Vec3> hyp;
+  hyp.reserve(static_cast<std::size_t>(std::max(0, opt.pairs)));
+  const long attempts = 4L * std::max(0, opt.pairs);
+  for (long a = 0; a < attempts && static_cast<int>(hyp.size()) < opt.pairs; ++a) {
+    const std::size_t i = rng.uniform_int(n), j = rng.uniform_int(n);
+    if (i == j) continue;
+    const Vec3 n1 = cloud.normals[i].normalized(), n2 = cloud.normals[j].normalized();
+    if (const std::optional<Vec3> q =
+            normal_line_intersection(cloud.points[i], n1, cloud.points[j], n2, cos_min, cos_max, diag, opt.max_segment))
+      hyp.push_back(*q);
+  }
+  return hyp;
+}
+
+// ---- 2. Initial axis ---------------------------------------------------------------------------
+
+Vec3 oriented(Vec3 d) {
+  d.normalize();
+  const double eps = 1e-12;
+  if (d.z() < -eps || (std::abs(d.z()) <= eps && (d.x() < -eps || (std::abs(d.x()) <= eps && d.y() < 0))))
+    d = -d;
+  return d;
+}
+
+Line pca_line(const std::vector<Vec3>& pts) {
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : pts) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  Line l;
+  l.point = mean;
+  l.direction = oriented(es.eigenvectors().col(2));
+  return l;
+}
+
+std::vector<Vec3> line_inliers(const std::vector<Vec3>& points, const Line& line, double threshold) {
+  const double thr2 = threshold * threshold;
+  std::vector<Vec3> out;
+  for (const Vec3& q : points)
+    if (near_line(q, line.point, line.direction, thr2)) out.push_back(q);
+  return out;
+}
+
+Line ransac_line(const std::vector<Vec3>& points, int iterations, double threshold, RandomStream& rng) {
+  const double thr2 = threshold * threshold;
+  int best_count = -1;
+  Vec3 best_a = points[0], best_d = Vec3::UnitZ();
+  for (int it = 0; it < iterations; ++it) {
+    const std::size_t i = rng.uniform_int(points.size()), j = rng.uniform_int(points.size());
+    const Vec3 dv = points[j] - points[i];
+    if (dv.norm() < 2.0 * threshold) continue;  // direction ill-defined
+    const Vec3 d = dv.normalized();
+    int c = 0;
+    for (const Vec3& q : points) c += near_line(q, points[i], d, thr2);
+    if (c > best_count) { best_count = c; best_a = points[i]; best_d = d; }
+  }
+  if (best_count < 0) {  // every draw was too short: the points form one blob (a sphere)
+    best_a = points[0];
+    best_d = pca_line(points).direction;
+  }
+  return Line{best_a, best_d};
+}
+
+InitialAxis initial_axis(const std::vector<Vec3>& hypotheses, const RotationalOptions& opt, std::size_t min_support,
+                         const Vec3& centroid, RandomStream& rng) {
+  InitialAxis out;
+  const Line ransac = ransac_line(hypotheses, opt.ransac_iterations, opt.ransac_threshold, rng);
+  std::vector<Vec3> in = line_inliers(hypotheses, ransac, opt.ransac_threshold);
+  out.inliers = in.size();
+  if (in.size() < min_support) return out;
+  Line init = pca_line(in);
+  // One more least-squares pass on the PCA line's own inliers.
+  std::vector<Vec3> in2 = line_inliers(hypotheses, init, opt.ransac_threshold);
+  if (in2.size() >= min_support) { init = pca_line(in2); in = std::move(in2); }
+  init.point = foot(init.point, init.direction, centroid);
+  out.found = true;
+  out.axis = init;
+  out.inliers = in.size();
+  return out;
+}
+
+// ---- 3. Refinement -----------------------------------------------------------------------------
+
+RefinedAxis refine_by_hill_climbing(const std::vector<Vec3>& epts, const Line& start, const RotationalOptions& opt,
+                                    RandomStream& stream) {
+  const bool kde = opt.energy == "kde";
+  RefinedAxis out;
+  out.start = start;
+  const Vec3 d0 = start.direction, c0 = start.point;
+  const auto [e1, e2] = perpendicular_basis(d0);
+  // The grid's cells are fixed from this start (make_energy_grid), so the energies of two
+  // refinements are not comparable; refine_from_starts' arbiter is grid-free.
+  const EnergyGrid grid = make_energy_grid(epts, start, opt.grid_cells);
+  auto energy_at = [&](const Line& l) {
+    return kde ? rotational_kde_energy(epts, l, opt.kde_bandwidth) : rotational_energy(epts, l, grid);
+  };
+  double best_seen = std::numeric_limits<double>::infinity();
+  Line best_axis = start;
+  auto objective = [&](const Eigen::VectorXd& x) {
+    const Line l = axis_of(x, c0, d0, e1, e2);
+    const double e = energy_at(l);
+    if (opt.record_trace) {
+      if (e < best_seen) best_seen = e, best_axis = l;
+      out.trace.push_back(best_axis);
+    }
+    return e;
+  };
+  const double tilt = radians(opt.max_tilt_deg);
+  Eigen::VectorXd lo(4), hi(4);
+  lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
+  hi = -lo;
+  // max_evaluations = 0 keeps the start (the ablation's "without hill climbing").
+  HillClimbingResult hc;
+  if (opt.hill_climbing.max_evaluations > 0) {
+    hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4), opt.hill_climbing, stream);
+  } else {
+    hc.x = Eigen::VectorXd::Zero(4);
+    hc.f = energy_at(start);
+  }
+  out.start_energy = energy_at(start);
+  out.axis = axis_of(hc.x, c0, d0, e1, e2);
+  out.energy = hc.f;
+  if (out.start_energy <= hc.f) {  // never return worse than the start
+    out.axis = start;
+    out.energy = out.start_energy;
+  }
+  out.evaluations = hc.evaluations;
+  return out;
+}
+
+std::optional<Line> table_normal_start(const Cloud& cloud, const Vec3& up, const Vec3& centroid) {
+  const std::optional<Vec3> c = axis_point_for_direction(cloud, up);
+  if (!c) return std::nullopt;
+  return Line{foot(*c, up, centroid), up};
+}
+
+StartVerdict arbitrate_starts(const Cloud& cloud, const Line& ransac_axis, const Line& table_axis,
+                              const RotationalOptions& opt) {
+  StartVerdict v;
+  v.ransac_explained = rotational_explained(cloud, ransac_axis, opt.table_start_tolerance_deg, 30.0);
+  v.table_explained = rotational_explained(cloud, table_axis, opt.table_start_tolerance_deg, 30.0);
+  v.table_wins = v.table_explained >= v.ransac_explained - opt.table_start_margin;
+  return v;
+}
+
+RefinedAxis refine_from_starts(const Cloud& cloud, const Line& initial, const Vec3& centroid,
+                               const RotationalOptions& opt, RandomStream& rng, RotationalFit& fit) {
+  const bool kde = opt.energy == "kde";
+  const std::vector<Vec3> epts = strided(cloud.points, kde ? opt.kde_max_points : opt.energy_max_points);
+  RefinedAxis chosen = refine_by_hill_climbing(epts, initial, opt, rng);
+  // Second start: the supporting plane's normal through the point that its normal lines pass
+  // closest to. Household objects of revolution mostly stand upright, and where the normals
+  // leave the direction ill-determined (a near-sphere: every axis through its centre explains
+  // it; a wide shallow bowl) the RANSAC line wanders. The share of normals each refined axis
+  // explains decides (not the energy: each refinement's grid is its own, and the density prefers
+  // the axis through a sphere's patch, which revolves the patch onto a short arc); the upright
+  // one wins within `table_start_margin`, as only it revolves a side view into a whole sphere.
+  // Skipped when the refined RANSAC axis is already upright within 1°: it would repeat the search.
+  const bool upright_already = opt.table && std::abs(chosen.axis.direction.normalized().dot(
+                                                opt.table->normal.normalized())) >= std::cos(radians(1.0));
+  if (opt.table && opt.table_start && !upright_already) {
+    const Vec3 up = opt.table->normal.normalized();
+    if (const std::optional<Line> start = table_normal_start(cloud, up, centroid)) {
+      RandomStream table_rng = rng.substream(0x7AB1E);
+      RefinedAxis upright = refine_by_hill_climbing(epts, *start, opt, table_rng);
+      const StartVerdict verdict = arbitrate_starts(cloud, chosen.axis, upright.axis, opt);
+      fit.ransac_start_explained = verdict.ransac_explained;
+      fit.table_start_explained = verdict.table_explained;
+      fit.ransac_axis = Line{chosen.axis.point, oriented(chosen.axis.direction)};
+      if (verdict.table_wins) {
+        chosen = std::move(upright);
+        fit.start = "table";
+      }
+    }
+  }
+  fit.initial_axis = chosen.start;
+  fit.initial_energy = chosen.start_energy;
+  fit.energy = chosen.energy;
+  fit.evaluations = chosen.evaluations;
+  fit.trace = std::move(chosen.trace);
+  return chosen;
+}
+
+Line reported_axis(const Line& refined, const std::optional<Plane>& table, const Vec3& centroid) {
+  Line axis = refined;
+  axis.direction = oriented(axis.direction);
+  // With a table, h grows away from it (in a camera frame "up" is not +z): the bins' bottom end is
+  // the table's.
+  if (table && axis.direction.dot(table->normal) < 0.0) axis.direction = -axis.direction;
+  axis.point = foot(axis.point, axis.direction, centroid);
+  return axis;
+}
+
+// ---- 4. Profile curve --------------------------------------------------------------------------
+
+std::vector<RhSample> rh_samples(const Cloud& cloud, const Line& axis) {
+  const Vec3 d = axis.direction;
+  std::vector<RhSample> obs(cloud.size());
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    const Vec3 v = cloud.points[k] - axis.point;
+    const double h = v.dot(d);
+    const Vec3 radial = v - h * d;
+    const double r = radial.norm();
+    const Vec3 nn = cloud.normals[k].normalized();
+    const double nr = r > 1e-12 ? nn.dot(radial) / r : 0.0;
+    obs[k] = {r, h, nr, nn.dot(d)};
+  }
+  return obs;
+}
+
+double bin_centre(double h0, double bin, int b) { return h0 + (b + 0.5) * bin; }
+
+int hole_tolerance_bins(double bin) { return std::max(1, static_cast<int>(std::ceil(0.004 / bin - 1e-9))); }
+
+double table_height(const RotationalOptions& opt, const Line& axis, double h_lo) {
+  double h_table = std::numeric_limits<double>::quiet_NaN();
+  if (opt.table) {
+    const Plane& t = *opt.table;
+    const Vec3& d = axis.direction;
+    const double c = t.normal.normalized().dot(d);
+    if (std::abs(c) >= std::cos(opt.table_axis_max_deg * kPi / 180.0)) {
+      const double ht = -t.signed_distance(axis.point) / c;  // axis ∩ table, along d
+      if (c > 0 && ht < h_lo - opt.profile_bin) h_table = ht;
+    }
+  }
+  return h_table;
+}
+
+ProfileWalls wall_radii(const std::vector<RhSample>& obs, double h0, double h_hi, double bin) {
+  ProfileWalls w;
+  w.h0 = h0;
+  w.bin = bin;
+  const int nb = std::max(1, static_cast<int>(std::ceil((h_hi - h0) / bin + 1e-9)));
+  std::vector<std::vector<double>> outer(nb), inner(nb), cap(nb);
+  for (const RhSample& o : obs) {
+    const int b = std::min(nb - 1, std::max(0, static_cast<int>((o.h - h0) / bin)));
+    if (o.nr > 0.3) outer[b].push_back(o.r);
+    else if (o.nr < -0.3) inner[b].push_back(o.r);
+    else cap[b].push_back(o.r);
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  w.r_out.assign(nb, nan);
+  w.r_in.assign(nb, nan);
+  for (int b = 0; b < nb; ++b) {
+    if (!outer[b].empty()) w.r_out[b] = median_of(outer[b]);
+    else if (!cap[b].empty() && inner[b].empty()) w.r_out[b] = nearest_rank_quantile(cap[b], 0.95);
+    if (inner[b].size() >= 2) {
+      const double ri = median_of(inner[b]);
+      if (std::isnan(w.r_out[b]) || ri < w.r_out[b] - 0.5 * bin) {
+        w.r_in[b] = ri;
+        ++w.inner_bins;
+        w.inner_points += static_cast<int>(inner[b].size());
+      }
+    }
+    if (!std::isnan(w.r_out[b])) ++w.outer_bins;
+  }
+  // Seen only from inside (a bowl from above: no outward-facing wall point at any height), the
+  // outside is taken at the inside seen: a solid of the thinnest wall the view allows.
+  if (w.outer_bins == 0 && w.inner_bins > 0) {
+    for (int b = 0; b < nb; ++b) std::swap(w.r_out[b], w.r_in[b]);
+    w.outer_bins = w.inner_bins;
+    w.inner_bins = w.inner_points = 0;
+  }
+  return w;
+}
+
+std::pair<int, int> fill_gaps(std::vector<double>& v) {
+  const int nb = static_cast<int>(v.size());
+  int first = -1, last = -1;
+  for (int b = 0; b < nb; ++b)
+    if (!std::isnan(v[b])) { if (first < 0) first = b; last = b; }
+  if (first < 0) return std::pair<int, int>(-1, -1);
+  int prev = first;
+  for (int b = first + 1; b <= last; ++b) {
+    if (std::isnan(v[b])) continue;
+    for (int k = prev + 1; k < b; ++k) v[k] = v[prev] + (v[b] - v[prev]) * (k - prev) / double(b - prev);
+    prev = b;
+  }
+  return std::pair<int, int>(first, last);
+}
+
+void close_gaps(ProfileWalls& w) {
+  std::tie(w.o_first, w.o_last) = fill_gaps(w.r_out);
+  w.hollow = w.inner_bins >= std::max(3, w.outer_bins / 10) && w.inner_points >= 10;
+  if (w.hollow) std::tie(w.i_first, w.i_last) = fill_gaps(w.r_in);
+}
+
+std::vector<RhSample> continue_to_table(ProfileWalls& w, double cell) {
+  std::vector<RhSample> continued;
+  if (w.o_first <= 0) return continued;
+  const int tol = hole_tolerance_bins(w.bin);
+  const bool through = w.hollow && w.i_first >= 0 && w.i_first <= w.o_first + tol;
+  const double r0 = w.r_out[w.o_first];
+  const double ri = through ? w.r_in[w.i_first] : 0.0;
+  for (int b = 0; b < w.o_first; ++b) {
+    w.r_out[b] = r0;
+    continued.push_back({r0, bin_centre(w.h0, w.bin, b), 1.0, 0.0});
+  }
+  // The inner wall continues from its own lowest bin, which may lie up to `tol` above the
+  // outer wall's: every bin below it gets the inner radius (no gap is left undefined).
+  if (through) {
+    for (int b = 0; b < w.i_first; ++b) {
+      w.r_in[b] = ri;
+      continued.push_back({ri, bin_centre(w.h0, w.bin, b), -1.0, 0.0});
+    }
+    w.i_first = 0;
+  }
+  w.o_first = 0;
+  for (double r = ri + 0.5 * cell; r < r0; r += cell) continued.push_back({r, w.h0, 0.0, -1.0});
+  return continued;
+}
+
+ProfileCurve closed_profile(const ProfileWalls& w) {
+  ProfileCurve out;
+  if (w.o_first < 0) return out;
+  const int o_first = w.o_first, o_last = w.o_last, i_first = w.i_first, i_last = w.i_last;
+  auto hc_of = [&](int b) { return bin_centre(w.h0, w.bin, b); };
+  std::vector<Vec2>& prof = out.polygon;
+  const double hb = hc_of(o_first), ht = hc_of(o_last);
+  auto outer_up = [&]() { for (int b = o_first; b <= o_last; ++b) prof.emplace_back(w.r_out[b], hc_of(b)); };
+  if (!w.hollow) {
+    prof.emplace_back(0.0, hb);
+    outer_up();
+    prof.emplace_back(0.0, ht);
+    return out;
+  }
+  const int tol = hole_tolerance_bins(w.bin);
+  const bool open_top = i_last >= o_last - tol, open_bottom = i_first <= o_first + tol;
+  auto inner_down = [&](int from, int to) {
+    for (int b = from; b >= to; --b) prof.emplace_back(std::min(w.r_in[b], w.r_out[std::clamp(b, o_first, o_last)]), hc_of(b));
+  };
+  if (open_top && open_bottom) {  // through hole (a roll)
+    outer_up();
+    inner_down(i_last, i_first);
+  } else if (open_top || (!open_bottom && (o_last - i_last) <= (i_first - o_first))) {  // mug, bowl
+    prof.emplace_back(0.0, hb);
+    outer_up();
+    inner_down(i_last, i_first);
+    prof.emplace_back(0.0, hc_of(i_first));
+  } else {  // opening at the bottom end of the axis
+    outer_up();
+    prof.emplace_back(0.0, ht);
+    prof.emplace_back(0.0, hc_of(i_last));
+    inner_down(i_last, i_first);
+  }
+  out.hollow = true;
+  return out;
+}
+
+Profile profile_curve(const std::vector<RhSample>& samples, const Line& axis, const RotationalOptions& opt) {
+  double h_lo = std::numeric_limits<double>::infinity(), h_hi = -h_lo;
+  for (const RhSample& o : samples) {
+    h_lo = std::min(h_lo, o.h);
+    h_hi = std::max(h_hi, o.h);
+  }
+  // An object standing on the table ends there: the bins reach down to it (see RotationalOptions::table).
+  const double h_table = table_height(opt, axis, h_lo);
+  if (!std::isnan(h_table)) h_lo = h_table;
+  ProfileWalls walls = wall_radii(samples, h_lo, h_hi, opt.profile_bin);
+  close_gaps(walls);
+  Profile out;
+  if (!std::isnan(h_table))
+    out.continued = continue_to_table(walls, opt.revolve_cell > 0 ? opt.revolve_cell : opt.profile_bin);
+  out.curve = closed_profile(walls);
+  return out;
+}
+
+// ---- 5. Revolve --------------------------------------------------------------------------------
+
+std::vector<RhSample> merged_cells(const std::vector<RhSample>& obs, double cell) {
+  if (!(cell > 0)) return obs;
+  std::map<std::pair<long, long>, std::pair<RhSample, int>> cells;
+  for (const RhSample& o : obs) {
+    const std::pair<long, long> key{static_cast<long>(std::floor(o.r / cell)), static_cast<long>(std::floor(o.h / cell))};
+    auto& [acc, cnt] = cells[key];
+    if (cnt == 0) acc = {0, 0, 0, 0};
+    acc.r += o.r; acc.h += o.h; acc.nr += o.nr; acc.nh += o.nh;
+    ++cnt;
+  }
+  std::vector<RhSample> rev;
+  rev.reserve(cells.size());
+  for (const auto& [key, val] : cells) {
+    const double c = val.second;
+    rev.push_back({val.first.r / c, val.first.h / c, val.first.nr / c, val.first.nh / c});
+  }
+  return rev;
+}
+
+Cloud revolve(const std::vector<RhSample>& samples, const Line& axis, int segments) {
+  const Vec3 d = axis.direction;
+  const auto [u1, u2] = perpendicular_basis(d);
+  const int S = segments;
+  Cloud out;
+  out.points.reserve(samples.size() * S);
+  out.normals.reserve(samples.size() * S);
+  for (int k = 0; k < S; ++k) {
+    const double phi = 2.0 * kPi * k / S;
+    const Vec3 radial = std::cos(phi) * u1 + std::sin(phi) * u2;
+    for (const RhSample& o : samples) {
+      out.points.push_back(axis.point + o.h * d + o.r * radial);
+      Vec3 nn = o.nr * radial + o.nh * d;
+      const double len = nn.norm();
+      out.normals.push_back(len > 1e-12 ? Vec3(nn / len) : radial);
+    }
+  }
+  return out;
+}
+
+}  // namespace detail
 
 RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, RandomStream& rng) {
-  if (opt.energy != "grid" && opt.energy != "kde")
-    throw std::invalid_argument("fit_rotational: energy must be \"grid\" or \"kde\", got \"" + opt.energy + "\"");
-  if (opt.grid_cells < 1 || opt.revolve_segments < 1 || !(opt.profile_bin > 0))
-    throw std::invalid_argument("fit_rotational: grid_cells, revolve_segments and profile_bin must be positive");
-
+  check_options(opt);
   RotationalFit fit;
   const std::size_t n = cloud.size();
   const std::size_t min_support = static_cast<std::size_t>(std::max(2, opt.min_support));
@@ -305,361 +731,43 @@ RotationalFit fit_rotational(const Cloud& cloud, const RotationalOptions& opt, R
     return fit;
   }
 
-  // ---- 1. Hypotheses: intersections of normal lines of random point pairs. ----
   Stopwatch sw;
-  const Box3 box = bounding_box(cloud.points);
-  const double diag = std::max(box.extents().norm(), 1e-3);
-  const double cos_min = std::cos(opt.min_pair_angle_deg * kDeg);
-  const double cos_max = std::cos(opt.max_pair_angle_deg * kDeg);
-  std::vector<Vec3> hyp;
-  hyp.reserve(static_cast<std::size_t>(std::max(0, opt.pairs)));
-  const long attempts = 4L * std::max(0, opt.pairs);
-  for (long a = 0; a < attempts && static_cast<int>(hyp.size()) < opt.pairs; ++a) {
-    const std::size_t i = rng.uniform_int(n), j = rng.uniform_int(n);
-    if (i == j) continue;
-    const Vec3& p1 = cloud.points[i];
-    const Vec3& p2 = cloud.points[j];
-    const Vec3 n1 = cloud.normals[i].normalized(), n2 = cloud.normals[j].normalized();
-    const double b = n1.dot(n2);  // cosine of the angle between the normals
-    if (b > cos_min || b < cos_max) continue;  // near-parallel (or anti-parallel) lines
-    const Vec3 w0 = p1 - p2;
-    const double dd = n1.dot(w0), e = n2.dot(w0), den = 1.0 - b * b;
-    const double t = (b * e - dd) / den, s = (e - b * dd) / den;
-    if (std::abs(t) > diag || std::abs(s) > diag) continue;  // meets far outside the object
-    const Vec3 q1 = p1 + t * n1, q2 = p2 + s * n2;
-    if ((q1 - q2).norm() > opt.max_segment) continue;
-    hyp.push_back(0.5 * (q1 + q2));
-  }
-  fit.hypotheses = static_cast<int>(hyp.size());
+  const std::vector<Vec3> hypotheses = detail::axis_hypotheses(cloud, opt, rng);
+  fit.hypotheses = static_cast<int>(hypotheses.size());
   fit.hypotheses_ms = sw.elapsed_ms();
-  if (hyp.size() < min_support) {
-    fit.reason = "too few axis hypotheses: " + std::to_string(hyp.size());
+  if (hypotheses.size() < min_support) {
+    fit.reason = "too few axis hypotheses: " + std::to_string(hypotheses.size());
     return fit;
   }
 
-  // ---- 2. Initial axis: RANSAC line (Fischler & Bolles 1981), then PCA on its inliers. ----
   sw.restart();
-  const double thr2 = opt.ransac_threshold * opt.ransac_threshold;
-  auto inliers_of = [&](const Vec3& a, const Vec3& d, std::vector<Vec3>* out) {
-    int count = 0;
-    for (const Vec3& q : hyp) {
-      const Vec3 v = q - a;
-      const double h = v.dot(d);
-      if (v.squaredNorm() - h * h <= thr2) {
-        ++count;
-        if (out) out->push_back(q);
-      }
-    }
-    return count;
-  };
-  int best_count = -1;
-  Vec3 best_a = hyp[0], best_d = Vec3::UnitZ();
-  for (int it = 0; it < opt.ransac_iterations; ++it) {
-    const std::size_t i = rng.uniform_int(hyp.size()), j = rng.uniform_int(hyp.size());
-    const Vec3 dv = hyp[j] - hyp[i];
-    if (dv.norm() < 2.0 * opt.ransac_threshold) continue;  // direction ill-defined
-    const Vec3 d = dv.normalized();
-    const int c = inliers_of(hyp[i], d, nullptr);
-    if (c > best_count) { best_count = c; best_a = hyp[i]; best_d = d; }
-  }
-  if (best_count < 0) {  // every draw was too short: the hypotheses form one blob (a sphere)
-    best_a = hyp[0];
-    best_d = pca_line(hyp).direction;
-  }
-  std::vector<Vec3> in;
-  inliers_of(best_a, best_d, &in);
-  if (in.size() < min_support) {
-    fit.reason = "too few RANSAC inliers: " + std::to_string(in.size());
+  const Vec3 centroid = centroid_of(cloud.points);
+  const detail::InitialAxis init = detail::initial_axis(hypotheses, opt, min_support, centroid, rng);
+  if (!init.found) {
+    fit.reason = "too few RANSAC inliers: " + std::to_string(init.inliers);
     return fit;
   }
-  Line init = pca_line(in);
-  {  // one more least-squares pass on the PCA line's own inliers
-    std::vector<Vec3> in2;
-    inliers_of(init.point, init.direction, &in2);
-    if (in2.size() >= min_support) { init = pca_line(in2); in = std::move(in2); }
-  }
-  fit.inliers = static_cast<int>(in.size());
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : cloud.points) centroid += p;
-  centroid /= static_cast<double>(n);
-  init.point = foot(init.point, init.direction, centroid);
-  fit.initial_axis = init;
+  fit.inliers = static_cast<int>(init.inliers);
+  fit.initial_axis = init.axis;
   fit.axis_ms = sw.elapsed_ms();
 
-  // ---- 3. Refinement: dynamic hill climbing over the axis' 4 DoF, from each start. ----
   sw.restart();
-  const bool kde = opt.energy == "kde";
-  const std::vector<Vec3> epts = strided(cloud.points, kde ? opt.kde_max_points : opt.energy_max_points);
-  struct Refined {
-    Line start, axis;
-    double start_energy = 0, energy = 0;
-    int evaluations = 0;
-    std::vector<Line> trace;
-  };
-  // One refinement: the grid's cells are fixed from its own start (make_energy_grid), so energies
-  // of two refinements are not comparable; the arbiter below is grid-free.
-  auto refine = [&](const Line& start, RandomStream& stream) {
-    Refined out;
-    out.start = start;
-    const Vec3 d0 = start.direction, c0 = start.point;
-    const auto [e1, e2] = perpendicular_basis(d0);
-    const EnergyGrid grid = make_energy_grid(epts, start, opt.grid_cells);
-    auto energy_at = [&](const Line& l) {
-      return kde ? rotational_kde_energy(epts, l, opt.kde_bandwidth) : rotational_energy(epts, l, grid);
-    };
-    double best_seen = std::numeric_limits<double>::infinity();
-    Line best_axis = start;
-    auto objective = [&](const Eigen::VectorXd& x) {
-      const Line l = axis_of(x, c0, d0, e1, e2);
-      const double e = energy_at(l);
-      if (opt.record_trace) {
-        if (e < best_seen) best_seen = e, best_axis = l;
-        out.trace.push_back(best_axis);
-      }
-      return e;
-    };
-    const double tilt = opt.max_tilt_deg * kDeg;
-    Eigen::VectorXd lo(4), hi(4);
-    lo << -tilt, -tilt, -opt.max_offset, -opt.max_offset;
-    hi = -lo;
-    // max_evaluations = 0 keeps the start (the ablation's "without hill climbing").
-    HillClimbingResult hc;
-    if (opt.hill_climbing.max_evaluations > 0) {
-      hc = dynamic_hill_climbing(objective, lo, hi, Eigen::VectorXd::Zero(4), opt.hill_climbing, stream);
-    } else {
-      hc.x = Eigen::VectorXd::Zero(4);
-      hc.f = energy_at(start);
-    }
-    out.start_energy = energy_at(start);
-    out.axis = axis_of(hc.x, c0, d0, e1, e2);
-    out.energy = hc.f;
-    if (out.start_energy <= hc.f) {  // never return worse than the start
-      out.axis = start;
-      out.energy = out.start_energy;
-    }
-    out.evaluations = hc.evaluations;
-    return out;
-  };
-  Refined chosen = refine(init, rng);
-  // Second start: the supporting plane's normal through the point that its normal lines pass
-  // closest to. Household objects of revolution mostly stand upright, and where the normals
-  // leave the direction ill-determined (a near-sphere: every axis through its centre explains
-  // it; a wide shallow bowl) the RANSAC line wanders. The share of normals each refined axis
-  // explains decides (not the energy: each refinement's grid is its own, and the density prefers
-  // the axis through a sphere's patch, which revolves the patch onto a short arc); the upright
-  // one wins within `table_start_margin`, as only it revolves a side view into a whole sphere.
-  // Skipped when the refined RANSAC axis is already upright within 1°: it would repeat the search.
-  const bool upright_already =
-      opt.table && std::abs(chosen.axis.direction.normalized().dot(opt.table->normal.normalized())) >= std::cos(kDeg);
-  if (opt.table && opt.table_start && !upright_already) {
-    const Vec3 up = opt.table->normal.normalized();
-    if (const std::optional<Vec3> c = axis_point_for_direction(cloud, up)) {
-      RandomStream table_rng = rng.substream(0x7AB1E);
-      Refined upright = refine(Line{foot(*c, up, centroid), up}, table_rng);
-      const double e_ransac = rotational_explained(cloud, chosen.axis, opt.table_start_tolerance_deg, 30.0);
-      const double e_upright = rotational_explained(cloud, upright.axis, opt.table_start_tolerance_deg, 30.0);
-      fit.ransac_start_explained = e_ransac;
-      fit.table_start_explained = e_upright;
-      fit.ransac_axis = Line{chosen.axis.point, oriented(chosen.axis.direction)};
-      if (e_upright >= e_ransac - opt.table_start_margin) {
-        chosen = std::move(upright);
-        fit.start = "table";
-      }
-    }
-  }
-  fit.initial_axis = chosen.start;
-  fit.initial_energy = chosen.start_energy;
-  fit.energy = chosen.energy;
-  fit.evaluations = chosen.evaluations;
-  fit.trace = std::move(chosen.trace);
-  Line axis = chosen.axis;
-  axis.direction = oriented(axis.direction);
-  // With a table, h grows away from it (in a camera frame "up" is not +z): the bins' bottom end is
-  // the table's.
-  if (opt.table && axis.direction.dot(opt.table->normal) < 0.0) axis.direction = -axis.direction;
-  axis.point = foot(axis.point, axis.direction, centroid);
-  fit.axis = axis;
+  const detail::RefinedAxis refined = detail::refine_from_starts(cloud, init.axis, centroid, opt, rng, fit);
+  fit.axis = detail::reported_axis(refined.axis, opt.table, centroid);
   fit.refine_ms = sw.elapsed_ms();
 
-  // ---- 4. Profile and completion. ----
   sw.restart();
-  const Vec3 d = axis.direction;
-  const auto [u1, u2] = perpendicular_basis(d);
-  struct RH { double r, h, nr, nh; };
-  std::vector<RH> obs(n);
-  fit.profile_rh.resize(n);
-  double h_lo = std::numeric_limits<double>::infinity(), h_hi = -h_lo;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3 v = cloud.points[k] - axis.point;
-    const double h = v.dot(d);
-    const Vec3 radial = v - h * d;
-    const double r = radial.norm();
-    const Vec3 nn = cloud.normals[k].normalized();
-    const double nr = r > 1e-12 ? nn.dot(radial) / r : 0.0;
-    obs[k] = {r, h, nr, nn.dot(d)};
-    fit.profile_rh[k] = Vec2(r, h);
-    h_lo = std::min(h_lo, h);
-    h_hi = std::max(h_hi, h);
-  }
-
-  // An object standing on the table ends there: the bins reach down to it (see RotationalOptions::table).
-  double h_table = std::numeric_limits<double>::quiet_NaN();
-  if (opt.table) {
-    const Plane& t = *opt.table;
-    const double c = t.normal.normalized().dot(d);
-    if (std::abs(c) >= std::cos(opt.table_axis_max_deg * kPi / 180.0)) {
-      const double ht = -t.signed_distance(axis.point) / c;  // axis ∩ table, along d
-      if (c > 0 && ht < h_lo - opt.profile_bin) h_table = ht;
-    }
-  }
-  if (!std::isnan(h_table)) h_lo = h_table;
-
-  // Profile curve: per height bin the outer radius (median of outward-facing wall points, else
-  // the 95th percentile of cap points) and, where inward-facing wall points were seen, the inner
-  // radius (median). Gaps are interpolated; the curve is closed along the axis or the inner wall.
-  const double bin = opt.profile_bin;
-  const int nb = std::max(1, static_cast<int>(std::ceil((h_hi - h_lo) / bin + 1e-9)));
-  std::vector<std::vector<double>> outer(nb), inner(nb), cap(nb);
-  for (const RH& o : obs) {
-    const int b = std::min(nb - 1, std::max(0, static_cast<int>((o.h - h_lo) / bin)));
-    if (o.nr > 0.3) outer[b].push_back(o.r);
-    else if (o.nr < -0.3) inner[b].push_back(o.r);
-    else cap[b].push_back(o.r);
-  }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> r_out(nb, nan), r_in(nb, nan);
-  int inner_bins = 0, inner_points = 0, outer_bins = 0;
-  for (int b = 0; b < nb; ++b) {
-    if (!outer[b].empty()) r_out[b] = median_of(outer[b]);
-    else if (!cap[b].empty() && inner[b].empty()) r_out[b] = nearest_rank_quantile(cap[b], 0.95);
-    if (inner[b].size() >= 2) {
-      const double ri = median_of(inner[b]);
-      if (std::isnan(r_out[b]) || ri < r_out[b] - 0.5 * bin) {
-        r_in[b] = ri;
-        ++inner_bins;
-        inner_points += static_cast<int>(inner[b].size());
-      }
-    }
-    if (!std::isnan(r_out[b])) ++outer_bins;
-  }
-  // Seen only from inside (a bowl from above: no outward-facing wall point at any height), the
-  // outside is taken at the inside seen: a solid of the thinnest wall the view allows.
-  if (outer_bins == 0 && inner_bins > 0) {
-    for (int b = 0; b < nb; ++b) std::swap(r_out[b], r_in[b]);
-    outer_bins = inner_bins;
-    inner_bins = inner_points = 0;
-  }
-  auto fill = [nb](std::vector<double>& v) {  // linear interpolation over gaps; returns first/last
-    int first = -1, last = -1;
-    for (int b = 0; b < nb; ++b)
-      if (!std::isnan(v[b])) { if (first < 0) first = b; last = b; }
-    if (first < 0) return std::pair<int, int>(-1, -1);
-    int prev = first;
-    for (int b = first + 1; b <= last; ++b) {
-      if (std::isnan(v[b])) continue;
-      for (int k = prev + 1; k < b; ++k) v[k] = v[prev] + (v[b] - v[prev]) * (k - prev) / double(b - prev);
-      prev = b;
-    }
-    return std::pair<int, int>(first, last);
-  };
-  auto [o_first, o_last] = fill(r_out);
-  const bool hollow = inner_bins >= std::max(3, outer_bins / 10) && inner_points >= 10;
-  std::pair<int, int> i_range{-1, -1};
-  if (hollow) i_range = fill(r_in);
-  // Continue the walls down to the table: the outer wall at its lowest observed radius, and an
-  // inner wall that reaches the lowest observed outer height (a through hole) with it.
-  std::vector<RH> continued;  // synthetic (r, h) samples of the continued wall and the base
-  if (!std::isnan(h_table) && o_first > 0) {
-    const int tol = std::max(1, static_cast<int>(std::ceil(0.004 / bin - 1e-9)));
-    const bool through = hollow && i_range.first >= 0 && i_range.first <= o_first + tol;
-    const double r0 = r_out[o_first];
-    const double ri = through ? r_in[i_range.first] : 0.0;
-    for (int b = 0; b < o_first; ++b) {
-      r_out[b] = r0;
-      continued.push_back({r0, hc_of_bin(h_lo, bin, b), 1.0, 0.0});
-    }
-    // The inner wall continues from its own lowest bin, which may lie up to `tol` above the
-    // outer wall's: every bin below it gets the inner radius (no gap is left undefined).
-    if (through) {
-      for (int b = 0; b < i_range.first; ++b) {
-        r_in[b] = ri;
-        continued.push_back({ri, hc_of_bin(h_lo, bin, b), -1.0, 0.0});
-      }
-      i_range.first = 0;
-    }
-    o_first = 0;
-    const double cell = opt.revolve_cell > 0 ? opt.revolve_cell : bin;
-    for (double r = ri + 0.5 * cell; r < r0; r += cell) continued.push_back({r, h_lo, 0.0, -1.0});
-  }
-  auto hc_of = [&](int b) { return h_lo + (b + 0.5) * bin; };
-  std::vector<Vec2>& prof = fit.profile;
-  if (o_first >= 0) {
-    const double hb = hc_of(o_first), ht = hc_of(o_last);
-    auto outer_up = [&]() { for (int b = o_first; b <= o_last; ++b) prof.emplace_back(r_out[b], hc_of(b)); };
-    if (!hollow) {
-      prof.emplace_back(0.0, hb);
-      outer_up();
-      prof.emplace_back(0.0, ht);
-    } else {
-      const auto [i_first, i_last] = i_range;
-      // An inner wall "reaches" an end of the outer wall within 4 mm (a mug's 8 mm base, a bowl's
-      // 6 mm, must not read as a through hole).
-      const int tol = std::max(1, static_cast<int>(std::ceil(0.004 / bin - 1e-9)));
-      const bool open_top = i_last >= o_last - tol, open_bottom = i_first <= o_first + tol;
-      auto inner_down = [&](int from, int to) { for (int b = from; b >= to; --b) prof.emplace_back(std::min(r_in[b], r_out[std::clamp(b, o_first, o_last)]), hc_of(b)); };
-      if (open_top && open_bottom) {  // through hole (a roll)
-        outer_up();
-        inner_down(i_last, i_first);
-      } else if (open_top || (!open_bottom && (o_last - i_last) <= (i_first - o_first))) {  // mug, bowl
-        prof.emplace_back(0.0, hb);
-        outer_up();
-        inner_down(i_last, i_first);
-        prof.emplace_back(0.0, hc_of(i_first));
-      } else {  // opening at the bottom end of the axis
-        outer_up();
-        prof.emplace_back(0.0, ht);
-        prof.emplace_back(0.0, hc_of(i_last));
-        inner_down(i_last, i_first);
-      }
-      fit.hollow = true;
-    }
-  }
-
-  // Completed cloud: observed (r, h) points merged per revolve_cell (mean position and normal),
-  // revolved about the axis with their normals.
-  std::vector<RH> rev;
-  if (opt.revolve_cell > 0) {
-    std::map<std::pair<long, long>, std::pair<RH, int>> cells;
-    for (const RH& o : obs) {
-      const std::pair<long, long> key{static_cast<long>(std::floor(o.r / opt.revolve_cell)),
-                                      static_cast<long>(std::floor(o.h / opt.revolve_cell))};
-      auto& [acc, cnt] = cells[key];
-      if (cnt == 0) acc = {0, 0, 0, 0};
-      acc.r += o.r; acc.h += o.h; acc.nr += o.nr; acc.nh += o.nh;
-      ++cnt;
-    }
-    rev.reserve(cells.size());
-    for (const auto& [key, val] : cells) {
-      const double c = val.second;
-      rev.push_back({val.first.r / c, val.first.h / c, val.first.nr / c, val.first.nh / c});
-    }
-  } else {
-    rev = obs;
-  }
-  rev.insert(rev.end(), continued.begin(), continued.end());
-  const int S = opt.revolve_segments;
-  fit.completed.points.reserve(rev.size() * S);
-  fit.completed.normals.reserve(rev.size() * S);
-  for (int k = 0; k < S; ++k) {
-    const double phi = 2.0 * kPi * k / S;
-    const Vec3 radial = std::cos(phi) * u1 + std::sin(phi) * u2;
-    for (const RH& o : rev) {
-      fit.completed.points.push_back(axis.point + o.h * d + o.r * radial);
-      Vec3 nn = o.nr * radial + o.nh * d;
-      const double len = nn.norm();
-      fit.completed.normals.push_back(len > 1e-12 ? Vec3(nn / len) : radial);
-    }
-  }
+  const std::vector<detail::RhSample> samples = detail::rh_samples(cloud, fit.axis);
+  fit.profile_rh.reserve(samples.size());
+  for (const detail::RhSample& o : samples) fit.profile_rh.emplace_back(o.r, o.h);
+  detail::Profile profile = detail::profile_curve(samples, fit.axis, opt);
+  fit.profile = std::move(profile.curve.polygon);
+  fit.hollow = profile.curve.hollow;
+  // The completed cloud: observed (r, h) points merged per revolve_cell, and the walls continued
+  // to a table, revolved about the axis with their normals.
+  std::vector<detail::RhSample> revolved = detail::merged_cells(samples, opt.revolve_cell);
+  revolved.insert(revolved.end(), profile.continued.begin(), profile.continued.end());
+  fit.completed = detail::revolve(revolved, fit.axis, opt.revolve_segments);
   fit.revolve_ms = sw.elapsed_ms();
   fit.found = true;
   return fit;

@@ -1,12 +1,17 @@
 // Dynamic hill climbing (Yuret & de la Maza 1993; completion/extrusion): the multimodal Shekel
-// function, bounds, budget and determinism.
+// function, bounds, budget and determinism; its pieces (the normalized objective, the step
+// vectors, one climb, the restart point) on their own.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <utility>
 
-#include "completion/extrusion/extrusion.hpp"
+#include "completion/extrusion/hill_climbing.hpp"
+#include "completion/extrusion/hill_climbing_steps.hpp"
 #include "core/core.hpp"
 
 using namespace symgrasp;
@@ -106,4 +111,106 @@ TEST(DynamicHillClimbing, RejectsBadInput) {
   EXPECT_THROW(dynamic_hill_climbing(f, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(3),
                                      Eigen::VectorXd::Zero(2), {}, rng),
                std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The pieces. The normalized objective maps [0, 1]^d onto the box, counts evaluations against the
+// budget and keeps the best point in the caller's units.
+TEST(HillClimbingSteps, NormalizedObjectiveMapsTheBoxCountsAndKeepsTheBest) {
+  Eigen::VectorXd lo(2), hi(2);
+  lo << -1, 2;
+  hi << 3, 4;
+  const std::function<double(const Eigen::VectorXd&)> f = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };
+  HillClimbingResult best;
+  detail::NormalizedObjective objective(f, lo, hi, 2, best);
+  EXPECT_EQ(objective.to_world(Eigen::Vector2d(0, 0)), lo);
+  EXPECT_EQ(objective.to_world(Eigen::Vector2d(1, 1)), hi);
+  EXPECT_EQ(objective.to_world(Eigen::Vector2d(0.25, 0.5)), Eigen::Vector2d(0, 3));
+  EXPECT_FALSE(objective.spent());
+  EXPECT_EQ(objective(Eigen::Vector2d(1, 1)), 25.0);  // (3, 4)
+  EXPECT_EQ(objective(Eigen::Vector2d(0.25, 0)), 4.0);  // (0, 2): better, kept
+  EXPECT_TRUE(objective.spent());
+  EXPECT_EQ(objective.evaluations(), 2);
+  EXPECT_EQ(best.f, 4.0);
+  EXPECT_EQ(best.x, Eigen::Vector2d(0, 2));
+}
+
+// The step vectors: ±initial_step per coordinate, the longest tried first (lowest index on ties);
+// a success sets the opposite to −shrink·v and the pair to the recent steps, a second success in
+// a row grows v, a failure shrinks it.
+TEST(HillClimbingSteps, StepVectorsGrowOnRepeatedSuccessAndShrinkOnFailure) {
+  HillClimbingOptions o;
+  detail::StepVectors v(2, 0.1);
+  ASSERT_EQ(v.steps.size(), 6u);
+  EXPECT_EQ(v.pair_plus, 4);
+  EXPECT_EQ(v.steps[1], Eigen::Vector2d(-0.1, 0));
+  EXPECT_EQ(v.steps[3], Eigen::Vector2d(0, -0.1));
+  EXPECT_EQ(v.longest(), std::make_pair(0, 0.1));
+  v.succeeded(0, Eigen::Vector2d(0.1, 0), o);
+  EXPECT_EQ(v.steps[0], Eigen::Vector2d(0.1, 0));  // first success: no growth
+  EXPECT_EQ(v.steps[1], Eigen::Vector2d(-o.shrink * 0.1, 0));
+  EXPECT_EQ(v.steps[4], Eigen::Vector2d(0.1, 0));  // the pair follows the recent steps
+  v.succeeded(0, Eigen::Vector2d(0.1, 0), o);
+  EXPECT_EQ(v.steps[0], Eigen::Vector2d(0.1 * o.grow, 0));
+  EXPECT_EQ(v.steps[4], Eigen::Vector2d(0.2, 0));
+  EXPECT_EQ(v.longest().first, 0);
+  v.failed(0, o.shrink);
+  EXPECT_EQ(v.steps[0], Eigen::Vector2d(0.1 * o.grow * o.shrink, 0));
+  EXPECT_EQ(v.last_success, -1);
+}
+
+// One climb from a corner of the box reaches the interior minimum of a quadratic within the
+// tolerance and records its value; started inside a known basin (within revisit_radius of a
+// recorded optimum that it cannot beat) it stops after its first step.
+TEST(HillClimbingSteps, AClimbReachesTheMinimumOrStopsInAKnownBasin) {
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(2, -1.0), hi = Eigen::VectorXd::Constant(2, 1.0);
+  const std::function<double(const Eigen::VectorXd&)> f = [](const Eigen::VectorXd& x) {
+    return (x(0) - 0.3) * (x(0) - 0.3) + (x(1) + 0.2) * (x(1) + 0.2);
+  };
+  HillClimbingOptions o;
+  HillClimbingResult best;
+  detail::NormalizedObjective objective(f, lo, hi, 2000, best);
+  const detail::ClimbEnd end = detail::climb_from(Eigen::Vector2d(1, 1), objective, {}, o);
+  EXPECT_FALSE(end.revisited);
+  const Eigen::VectorXd x = objective.to_world(end.u);
+  EXPECT_NEAR(x(0), 0.3, 1e-3);
+  EXPECT_NEAR(x(1), -0.2, 1e-3);
+  EXPECT_EQ(end.f, best.f);
+  EXPECT_LT(objective.evaluations(), 2000);  // converged before the budget
+
+  detail::KnownOptima known;
+  known.u.push_back(end.u);
+  known.f.push_back(end.f);
+  HillClimbingResult again;
+  detail::NormalizedObjective second(f, lo, hi, 2000, again);
+  const detail::ClimbEnd revisit = detail::climb_from(end.u + Eigen::Vector2d(0.02, 0.02), second, known, o);
+  EXPECT_TRUE(revisit.revisited);
+  EXPECT_LT(second.evaluations(), objective.evaluations());
+  EXPECT_TRUE(detail::in_known_basin(end.u, end.f, known, o.revisit_radius));
+  EXPECT_FALSE(detail::in_known_basin(end.u, end.f - 1.0, known, o.revisit_radius));  // better: not known
+}
+
+// The restart point is, of the candidates the stream draws (d uniforms each, in order), the one
+// farthest from its nearest recorded optimum; at least one candidate is drawn.
+TEST(HillClimbingSteps, RestartPointIsTheCandidateFarthestFromTheOptima) {
+  detail::KnownOptima known;
+  known.u = {Eigen::Vector3d(0.1, 0.1, 0.1), Eigen::Vector3d(0.9, 0.5, 0.2)};
+  known.f = {0.0, 0.0};
+  RandomStream rng = stream(11, "restart"), replay = stream(11, "restart");
+  const Eigen::VectorXd chosen = detail::restart_point(known, 3, 5, rng);
+  double best = -1.0;
+  Eigen::VectorXd expected;
+  for (int c = 0; c < 5; ++c) {
+    Eigen::VectorXd cand(3);
+    for (int i = 0; i < 3; ++i) cand(i) = replay.uniform();
+    const double d = std::min((cand - known.u[0]).squaredNorm(), (cand - known.u[1]).squaredNorm());
+    if (d > best) best = d, expected = cand;
+  }
+  EXPECT_EQ(chosen, expected);
+  EXPECT_EQ(rng.uniform(), replay.uniform());  // both streams drew 15 numbers
+
+  RandomStream one = stream(12, "restart"), one_replay = stream(12, "restart");
+  const Eigen::VectorXd first = detail::restart_point(detail::KnownOptima{}, 2, 0, one);
+  EXPECT_EQ(first(0), one_replay.uniform());
+  EXPECT_EQ(first(1), one_replay.uniform());
 }

@@ -4,7 +4,8 @@
 // Views: dense area-weighted samples of the object's mesh (object frame: z up, resting on z = 0)
 // kept where the face points toward the viewpoint (the objects are convex, so back-face culling
 // is exact visibility) and not grazing (< 80°), 1 mm Gaussian noise along the ray, normals
-// re-estimated (k = 20) toward the viewpoint. Measured numbers are printed.
+// re-estimated (k = 20) toward the viewpoint. Measured numbers are printed. Then each step of
+// fit_linear (linear_steps.hpp) on inputs whose answer is known.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,12 +16,12 @@
 #include <vector>
 
 #include "completion/extrusion/extrusion.hpp"
+#include "completion/extrusion/linear_steps.hpp"
 #include "core/core.hpp"
 #include "eval/eval.hpp"
 #include "io/io.hpp"
 #include "perception/perception.hpp"
 #include "sim/sim.hpp"
-#include "perception/perception.hpp"
 
 using namespace symgrasp;
 using namespace symgrasp::completion;
@@ -302,4 +303,205 @@ TEST(ExtrusionChoice, SoapBarOnTheTableStaysLinear) {
                 c.rotational.start.c_str(), c.rotational_score, c.linear_score);
     EXPECT_EQ(c.kind, "linear") << location;
   }
+}
+
+// =============================================================================================
+// The steps of fit_linear (linear_steps.hpp), each on inputs whose answer is known.
+namespace {
+
+/// `count` copies of each of `dirs[k]` (counts[k] of them), in blocks.
+std::vector<Vec3> repeated(const std::vector<Vec3>& dirs, const std::vector<int>& counts) {
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < dirs.size(); ++k) out.insert(out.end(), std::size_t(counts[k]), dirs[k]);
+  return out;
+}
+
+std::vector<std::size_t> all_indices(std::size_t n) {
+  std::vector<std::size_t> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = i;
+  return out;
+}
+
+}  // namespace
+
+// Step 1. Pairs of equal normals vote for that normal exactly; pairs of perpendicular normals do
+// not vote.
+TEST(LinearSteps, SimilarNormalsVoteForTheirDirection) {
+  const std::vector<Vec3> normals = repeated({Vec3::UnitZ(), Vec3::UnitX()}, {50, 50});
+  RandomStream rng = stream("votes", 0, "pairs");
+  const std::vector<Vec3> votes =
+      detail::similar_normal_votes(normals, all_indices(normals.size()), 400, std::cos(5 * kDeg), rng);
+  EXPECT_GT(votes.size(), 120u);  // about half of the pairs
+  EXPECT_LT(votes.size(), 280u);
+  for (const Vec3& v : votes) ASSERT_TRUE(v == Vec3::UnitZ() || v == Vec3::UnitX()) << v.transpose();
+  // Only the remaining points vote: the z block alone gives a vote per pair.
+  std::vector<std::size_t> z_only(50);
+  for (std::size_t i = 0; i < 50; ++i) z_only[i] = i;
+  RandomStream r2 = stream("votes", 0, "pairs");
+  EXPECT_EQ(detail::similar_normal_votes(normals, z_only, 100, std::cos(5 * kDeg), r2).size(), 100u);
+}
+
+// Step 2. The mean normal near a direction, antipodes identified, signed toward the majority; the
+// rounds of a box's normals (three faces of 300, 200 and 100 points) give its three face normals.
+TEST(LinearSteps, FaceDirectionsOfABoxAreItsFaceNormals) {
+  const Vec3 tilted(std::sin(2 * kDeg), 0, std::cos(2 * kDeg));
+  const std::vector<Vec3> near_z{Vec3::UnitZ(), Vec3::UnitZ(), -Vec3::UnitZ(), tilted, Vec3::UnitX()};
+  const Vec3 c = detail::mean_normal_direction(near_z, all_indices(near_z.size()), -Vec3::UnitZ(), std::cos(5 * kDeg));
+  EXPECT_GT(c.z(), 0.999);  // three of four point up
+  EXPECT_NEAR(c.y(), 0.0, 1e-15);
+
+  const std::vector<Vec3> normals = repeated({Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()}, {300, 200, 100});
+  LinearFit fit;
+  RandomStream rng = stream("box_normals", 0, "rounds");
+  ASSERT_TRUE(detail::face_directions(normals, LinearOptions{}, rng, fit));
+  ASSERT_EQ(fit.face_normals.size(), 3u);
+  EXPECT_EQ(fit.face_normals[0], Vec3::UnitX());
+  EXPECT_EQ(fit.face_normals[1], Vec3::UnitY());
+  EXPECT_EQ(fit.face_normals[2], Vec3::UnitZ());
+  EXPECT_EQ(fit.cluster_points, (std::vector<int>{300, 200, 100}));
+  EXPECT_GT(fit.votes, 0);
+
+  std::vector<Vec3> spread;  // no two normals within 5°: no votes in the first round
+  for (int i = 0; i < 60; ++i) spread.push_back(Vec3(std::cos(i * 6 * kDeg), std::sin(i * 6 * kDeg), 0));
+  LinearFit none;
+  RandomStream r2 = stream("spread", 0, "rounds");
+  EXPECT_FALSE(detail::face_directions(spread, LinearOptions{}, r2, none));
+  EXPECT_EQ(none.votes, 0);
+}
+
+// Step 3. A prism seen only on its walls (normals ±x, ±y): the candidates are the two face
+// directions and their cross product, which explains every point as a wall and wins without an
+// up hint; with up = y the candidate closest to up wins among the equally explaining ones. The
+// refinement turns a candidate 3° off onto the walls' true axis.
+TEST(LinearSteps, ExtrusionDirectionOfAPrismSeenOnItsWalls) {
+  const std::vector<Vec3> walls = repeated({Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY()}, {40, 40, 30, 30});
+  const double tol = 10 * kDeg;
+  const std::vector<Vec3> cand = detail::axis_candidates({Vec3::UnitX(), Vec3::UnitY()});
+  ASSERT_EQ(cand.size(), 3u);
+  EXPECT_EQ(cand[2], Vec3::UnitZ());
+  EXPECT_EQ(detail::axis_candidates({Vec3::UnitX(), Vec3(std::cos(10 * kDeg), std::sin(10 * kDeg), 0)}).size(), 2u);
+  const detail::AxisScore z = detail::score_axis(walls, Vec3::UnitZ(), tol), x = detail::score_axis(walls, Vec3::UnitX(), tol);
+  EXPECT_EQ(z.perpendicular, 1.0);
+  EXPECT_EQ(x.perpendicular, 60.0 / 140.0);
+  EXPECT_EQ(x.parallel, 80.0 / 140.0);
+  EXPECT_EQ(detail::choose_axis_candidate(cand, walls, std::nullopt, tol), 2);
+  EXPECT_EQ(detail::choose_axis_candidate(cand, walls, Vec3::UnitY(), tol), 1);
+  const std::optional<Vec3> axis = detail::extrusion_direction(walls, {Vec3::UnitX(), Vec3::UnitY()}, std::nullopt, tol);
+  ASSERT_TRUE(axis.has_value());
+  EXPECT_NEAR(axis->z(), 1.0, 1e-12);
+
+  const Vec3 a(std::sin(3 * kDeg), 0, std::cos(3 * kDeg));  // the true axis
+  const auto [e1, e2] = perpendicular_basis(a);
+  std::vector<Vec3> tilted_walls;
+  for (int i = 0; i < 36; ++i) tilted_walls.push_back(std::cos(i * 10 * kDeg) * e1 + std::sin(i * 10 * kDeg) * e2);
+  EXPECT_GT(detail::refine_axis(tilted_walls, Vec3::UnitZ(), tol).dot(a), 1.0 - 1e-12);
+
+  EXPECT_EQ(detail::signed_axis(Vec3(0, 0, -1), std::nullopt), Vec3::UnitZ());
+  EXPECT_EQ(detail::signed_axis(Vec3(0.1, 0, -1), Vec3(1, 0, 0)), Vec3(0.1, 0, -1));  // toward up
+  EXPECT_EQ(detail::signed_axis(Vec3(-1, 0, 0), Vec3::UnitZ()), Vec3::UnitX());       // perpendicular to up
+  LinearOptions o;
+  EXPECT_FALSE(detail::up_direction(o).has_value());
+  o.up = Vec3(0, 0, 2);
+  EXPECT_EQ(*detail::up_direction(o), Vec3::UnitZ());
+  o.table = Plane{Vec3(0, -3, 0), 0.0};
+  EXPECT_EQ(*detail::up_direction(o), -Vec3::UnitY());
+}
+
+// Step 4. A lying prism (axis x, on the table z = 0): the frame's y is up and its origin on the
+// table; an upright one takes y from a face direction and its extent reaches down to the table.
+TEST(LinearSteps, ProfileFrameAndExtentRestOnTheTable) {
+  const std::vector<Vec3> pts{Vec3(0, 0, 0.02), Vec3(0.1, 0, 0.04), Vec3(0.05, 0.01, 0.03)};
+  const Plane table{Vec3::UnitZ(), 0.0};
+  const double tol = 10 * kDeg;
+  const detail::ProfileFrame lying = detail::profile_frame(pts, Vec3::UnitX(), {}, Vec3::UnitZ(), table, tol);
+  EXPECT_TRUE(lying.horizontal);
+  EXPECT_FALSE(lying.vertical);
+  EXPECT_EQ(Vec3(lying.R.col(1)), Vec3::UnitZ());
+  EXPECT_EQ(Vec3(lying.R.col(0)), Vec3::UnitY());
+  EXPECT_NEAR(lying.origin.z(), 0.0, 1e-15);
+  EXPECT_NEAR(lying.R.determinant(), 1.0, 1e-12);
+
+  const detail::ProfileFrame upright = detail::profile_frame(pts, Vec3::UnitZ(), {Vec3::UnitY()}, Vec3::UnitZ(), table, tol);
+  EXPECT_TRUE(upright.vertical);
+  EXPECT_EQ(Vec3(upright.R.col(1)), Vec3::UnitY());
+  EXPECT_NEAR(upright.origin.z(), 0.03, 1e-15);
+  std::vector<Vec2> uv;
+  std::vector<double> w;
+  detail::project_to_profile(pts, upright, uv, w);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NEAR(w[0], -0.01, 1e-15);
+  EXPECT_NEAR(uv[1].x(), 0.1 - 0.05, 1e-15);  // x = y × axis = x (world)
+  LinearOptions o;
+  o.trim_share = 0;
+  const auto [lo, hi] = detail::trimmed_extent(w, o, upright);
+  EXPECT_EQ(lo, w[0]);
+  EXPECT_EQ(hi, w[1]);
+  o.table = table;
+  EXPECT_NEAR(detail::trimmed_extent(w, o, upright).first, -0.03, 1e-15);  // down to the table
+}
+
+// Step 5. Trimming drops a far outlier only; the hull of two walls of a rectangle (an L) is half
+// of it, and the mirrored profile (about the x = 0 line, the rectangle's symmetry) all of it; on a
+// table, a lying profile reaches down to v = 0.
+TEST(LinearSteps, CrossSectionOfAnLIsCompletedByItsMirrorImage) {
+  std::vector<Vec2> grid;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) grid.emplace_back(0.001 * i, 0.001 * j);
+  grid.emplace_back(0.5, 0.5);
+  EXPECT_EQ(detail::trimmed_profile_points(grid, 0.0).size(), grid.size());
+  const std::vector<Vec2> trimmed = detail::trimmed_profile_points(grid, 0.0005);
+  EXPECT_EQ(std::count(trimmed.begin(), trimmed.end(), Vec2(0.5, 0.5)), 0);
+  EXPECT_GT(trimmed.size(), grid.size() - 40);
+
+  const double a = 0.04, b = 0.02;  // half sizes
+  std::vector<Vec2> l_shape;
+  for (int i = 0; i <= 160; ++i) l_shape.emplace_back(-a + 2 * a * i / 160, -b);  // bottom wall
+  for (int i = 0; i <= 80; ++i) l_shape.emplace_back(a, -b + 2 * b * i / 80);      // right wall
+  detail::ProfileFrame frame;
+  frame.R = Eigen::Matrix3d::Identity();
+  frame.origin = Vec3::Zero();
+  LinearOptions hull;
+  const std::vector<Vec2> h = detail::cross_section(l_shape, hull, {}, frame);
+  LinearOptions mirror;
+  mirror.profile = "mirror";
+  const std::vector<Vec2> m = detail::cross_section(l_shape, mirror, {}, frame);
+  std::printf("[linear] L of %g x %g mm: hull %.2f cm2, mirrored %.2f cm2\n", 2e3 * a, 2e3 * b, polygon_area(h) * 1e4,
+              polygon_area(m) * 1e4);
+  EXPECT_NEAR(polygon_area(h), 2 * a * b, 0.02 * a * b);
+  EXPECT_NEAR(polygon_area(m), 4 * a * b, 0.1 * 4 * a * b);
+  EXPECT_GT(polygon_area(m), 0.0);  // counter-clockwise
+
+  std::vector<Vec2> raised;  // a square 10 mm above the table
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 20; ++j) raised.emplace_back(-0.02 + 0.002 * i, 0.01 + 0.001 * j);
+  LinearOptions on_table;
+  on_table.table = Plane{Vec3::UnitZ(), 0.0};
+  frame.horizontal = true;
+  EXPECT_NEAR(polygon_area(detail::cross_section(raised, on_table, {}, frame)), 0.04 * 0.03, 1e-8);
+}
+
+// Step 6. The sampled prism of a 40 mm square over 100 mm: every point on a wall with its outward
+// normal or on a cap with ±axis, as many points on each cap, in the frame's world position.
+TEST(LinearSteps, SampledPrismLiesOnItsWallsAndCaps) {
+  const std::vector<Vec2> square{{-0.02, -0.02}, {0.02, -0.02}, {0.02, 0.02}, {-0.02, 0.02}};
+  Pose T = Pose::Identity();
+  T.translation() = Vec3(0.5, 0.0, 0.1);
+  const Cloud c = detail::sample_prism(square, 0.0, 0.1, T, 0.004);
+  ASSERT_GT(c.size(), 0u);
+  int bottom = 0, top = 0, wall = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const Vec3 p = c.points[i] - T.translation();
+    const Vec3& n = c.normals[i];
+    if (n == Vec3(0, 0, -1)) { ++bottom; EXPECT_NEAR(p.z(), 0.0, 1e-15); continue; }
+    if (n == Vec3(0, 0, 1)) { ++top; EXPECT_NEAR(p.z(), 0.1, 1e-15); continue; }
+    ++wall;
+    EXPECT_NEAR(std::max(std::abs(p.x()), std::abs(p.y())), 0.02, 1e-15);
+    EXPECT_NEAR(n.dot(Vec3(p.x(), p.y(), 0)), 0.02, 1e-15);  // outward, unit
+    EXPECT_GT(p.z(), 0.0);
+    EXPECT_LT(p.z(), 0.1);
+  }
+  EXPECT_EQ(bottom, top);
+  EXPECT_EQ(bottom, 100);  // (40 mm / 4 mm)² cells
+  EXPECT_GE(wall, 4 * 10 * 25);  // 10 samples along each edge, 25 along the axis (one more on rounding)
+  EXPECT_LE(wall, 4 * 11 * 26);
 }

@@ -1,6 +1,7 @@
 // Rotational extrusion (completion/extrusion; paper §III-B): the sign of eq. 3 on exact
 // solids of revolution, axis accuracy on the paper's 30 % cut protocol with Kinect-like noise,
-// completion accuracy, profiles with inner walls, determinism. Ground truth: the household objects'
+// completion accuracy, profiles with inner walls, determinism; then each step of fit_rotational
+// (rotational_steps.hpp) on inputs whose answer is known. Ground truth: the household objects'
 // axis is z through the origin of the object frame. Measured numbers are printed.
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "completion/extrusion/extrusion.hpp"
+#include "completion/extrusion/rotational_steps.hpp"
 #include "core/core.hpp"
 #include "eval/eval.hpp"
 #include "io/io.hpp"
@@ -655,4 +657,334 @@ TEST(RotationalDensity, TraceFollowsEvaluationsAndGridConservesPoints) {
   // Radius 33 mm falls between two columns at most: they hold all the mass.
   std::sort(column.begin(), column.end(), std::greater<>());
   EXPECT_NEAR(column[0] + column[1], total, 1e-6 * total);
+}
+
+// =============================================================================================
+// The steps of fit_rotational (rotational_steps.hpp), each on inputs whose answer is known.
+namespace {
+
+/// Exact samples of the side wall of a vertical cylinder: axis through (c, 0), `radius`, heights
+/// [0, height), the arc [0, arc) about +x; normals radial (outward).
+Cloud cylinder_wall(const Vec2& c, double radius, double height, double arc, int count) {
+  Cloud out;
+  for (int i = 0; i < count; ++i) {
+    const double a = arc * i / count, z = height * ((i * 37) % count) / count;
+    const Vec3 radial(std::cos(a), std::sin(a), 0.0);
+    out.points.push_back(Vec3(c.x(), c.y(), 0) + radius * radial + Vec3(0, 0, z));
+    out.normals.push_back(radial);
+  }
+  return out;
+}
+
+/// (r, h) samples of a wall at radius r over [h_lo, h_hi) every `step`, radial normal component nr.
+std::vector<detail::RhSample> wall_samples(double r, double h_lo, double h_hi, double step, double nr) {
+  std::vector<detail::RhSample> out;
+  for (double h = h_lo + 0.5 * step; h < h_hi; h += step) out.push_back({r, h, nr, 0.0});
+  return out;
+}
+
+}  // namespace
+
+// Step 1. Two normal lines that pass 0.5 apart meet at the midpoint of their common
+// perpendicular; near-parallel lines, lines meeting too far away and long segments give nothing.
+TEST(RotationalSteps, NormalLinesMeetAtTheMidpointOfTheirShortestSegment) {
+  const double cos_min = std::cos(10 * kDeg), cos_max = std::cos(170 * kDeg);
+  const std::optional<Vec3> q = detail::normal_line_intersection(Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 2, 0.5),
+                                                                 Vec3(0, -1, 0), cos_min, cos_max, 10.0, 1.0);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR((*q - Vec3(0, 0, 0.25)).norm(), 0.0, 1e-15);
+  EXPECT_FALSE(detail::normal_line_intersection(Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 2, 0.5), Vec3(0, -1, 0),
+                                                cos_min, cos_max, 10.0, 0.1));  // segment 0.5 > 0.1
+  EXPECT_FALSE(detail::normal_line_intersection(Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 2, 0.5), Vec3(0, -1, 0),
+                                                cos_min, cos_max, 1.5, 1.0));  // 2 along the second line
+  EXPECT_FALSE(detail::normal_line_intersection(Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0),
+                                                cos_min, cos_max, 10.0, 1.0));  // parallel
+  EXPECT_FALSE(detail::normal_line_intersection(Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(-1, 0, 0), Vec3(1, 0, 0),
+                                                cos_min, cos_max, 10.0, 1.0));  // anti-parallel
+}
+
+// Step 1 on a cylinder: every normal line crosses the axis horizontally, so every kept
+// intersection lies on the axis.
+TEST(RotationalSteps, HypothesesOfACylinderLieOnItsAxis) {
+  const Cloud wall = cylinder_wall(Vec2(0.012, -0.007), 0.033, 0.1, kPi, 400);
+  RotationalOptions o;
+  o.pairs = 300;
+  RandomStream rng = stream("cylinder", 0, "hypotheses");
+  const std::vector<Vec3> hyp = detail::axis_hypotheses(wall, o, rng);
+  EXPECT_GT(hyp.size(), 100u);
+  EXPECT_LE(hyp.size(), 300u);
+  const Line axis{Vec3(0.012, -0.007, 0), Vec3::UnitZ()};
+  for (const Vec3& q : hyp) ASSERT_LT(axis.distance(q), 1e-9) << q.transpose();
+}
+
+// Step 2. RANSAC finds the line among 30 % outliers, every on-line point its inlier; a blob that
+// no draw can span gets its principal direction through its first point.
+TEST(RotationalSteps, RansacLineFindsTheLineAmongOutliers) {
+  const Vec3 d = Vec3(1, 2, 3).normalized(), a(0.01, -0.02, 0.3);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 100; ++i) pts.push_back(a + (0.001 * i - 0.05) * d);
+  RandomStream noise = stream("line", 0, "outliers");
+  for (int i = 0; i < 30; ++i) pts.push_back(a + 0.05 * Vec3(noise.uniform(-1, 1), noise.uniform(-1, 1), noise.uniform(-1, 1)));
+  RandomStream rng = stream("line", 0, "ransac");
+  const Line l = detail::ransac_line(pts, 200, 0.001, rng);
+  EXPECT_GT(std::abs(l.direction.dot(d)), 1.0 - 1e-9);
+  const Line truth{a, d};
+  EXPECT_LT(truth.distance(l.point), 1e-9);
+  EXPECT_GE(detail::line_inliers(pts, l, 0.001).size(), 100u);
+  EXPECT_LT(detail::line_inliers(pts, l, 0.001).size(), 110u);
+
+  std::vector<Vec3> blob;
+  for (int i = 0; i < 50; ++i) blob.push_back(Vec3(1e-4 * (i % 5), 2e-4 * (i % 3), 0.5));
+  RandomStream rb = stream("blob", 0, "ransac");
+  const Line lb = detail::ransac_line(blob, 50, 0.005, rb);
+  EXPECT_EQ(lb.point, blob[0]);
+  EXPECT_EQ(lb.direction, detail::pca_line(blob).direction);
+}
+
+// Step 2 on a cylinder's hypotheses: the least-squares line is the axis, its point the foot of
+// the centroid; asking for more support than there are hypotheses reports the inliers found.
+TEST(RotationalSteps, InitialAxisOfACylinderIsItsAxisAtTheCentroid) {
+  const Cloud wall = cylinder_wall(Vec2(0.012, -0.007), 0.033, 0.1, kPi, 400);
+  RandomStream rng = stream("cylinder", 0, "hypotheses");
+  const std::vector<Vec3> hyp = detail::axis_hypotheses(wall, RotationalOptions{}, rng);
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : wall.points) centroid += p / double(wall.size());
+  RandomStream r2 = stream("cylinder", 0, "ransac");
+  const detail::InitialAxis init = detail::initial_axis(hyp, RotationalOptions{}, 20, centroid, r2);
+  ASSERT_TRUE(init.found);
+  EXPECT_EQ(init.inliers, hyp.size());
+  EXPECT_GT(init.axis.direction.z(), 1.0 - 1e-12);
+  EXPECT_NEAR(init.axis.point.x(), 0.012, 1e-9);
+  EXPECT_NEAR(init.axis.point.y(), -0.007, 1e-9);
+  EXPECT_NEAR(init.axis.point.z(), centroid.z(), 1e-9);
+  RandomStream r3 = stream("cylinder", 0, "ransac");
+  const detail::InitialAxis none = detail::initial_axis(hyp, RotationalOptions{}, hyp.size() + 1, centroid, r3);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.inliers, hyp.size());
+}
+
+// Step 3. From an axis 2° and 2 mm off, the hill climbing on eq. 3 returns to the true axis of a
+// can seen from one side, and never to a worse energy than its start's; without evaluations it
+// keeps the start.
+TEST(RotationalSteps, HillClimbingOnEqThreeReturnsToTheTrueAxis) {
+  const Mesh can = make_revolved_profile({{0, 0}, {0.033, 0}, {0.033, 0.12}, {0, 0.12}}, 96);
+  RandomStream srng(StreamKey{3, "test", "can", "-", 0, "samples"});
+  const Cloud all = eval::sample_surface(can, 6000, srng);
+  std::vector<Vec3> half;
+  for (const Vec3& p : all.points)
+    if (p.x() > 0) half.push_back(p);
+  const Line truth{Vec3(0, 0, 0.06), Vec3::UnitZ()};
+  const Line start{Vec3(0.002, 0, 0.06), Vec3(std::sin(2 * kDeg), 0, std::cos(2 * kDeg))};
+  RandomStream rng = stream("can", 0, "refine");
+  const detail::RefinedAxis r = detail::refine_by_hill_climbing(half, start, RotationalOptions{}, rng);
+  std::printf("refined from 2° 2 mm: %.3f° %.3f mm, -E %.6g -> %.6g in %d evaluations\n", angle_deg(r.axis, truth),
+              offset_at(r.axis, 0.06) * 1e3, r.start_energy, r.energy, r.evaluations);
+  EXPECT_EQ(r.start.point, start.point);
+  EXPECT_LE(r.energy, r.start_energy);
+  EXPECT_LE(angle_deg(r.axis, truth), 0.5);
+  EXPECT_LE(offset_at(r.axis, 0.06), 0.0005);
+  EXPECT_LE(r.evaluations, RotationalOptions{}.hill_climbing.max_evaluations);
+  RotationalOptions none;
+  none.hill_climbing.max_evaluations = 0;
+  RandomStream r2 = stream("can", 0, "refine");
+  const detail::RefinedAxis kept = detail::refine_by_hill_climbing(half, start, none, r2);
+  EXPECT_EQ(kept.axis.point, start.point);
+  EXPECT_EQ(kept.axis.direction, start.direction);
+  EXPECT_EQ(kept.energy, kept.start_energy);
+  EXPECT_EQ(kept.evaluations, 0);
+}
+
+// Step 3's second start and arbiter: the table normal through the cylinder's axis point; on an
+// upright cylinder the upright axis explains every normal and wins, on a lying one (axis x) the
+// RANSAC axis does.
+TEST(RotationalSteps, TableStartAndTheArbiterByExplainedNormals) {
+  const Cloud wall = cylinder_wall(Vec2(0.012, -0.007), 0.033, 0.1, kPi, 400);
+  const Vec3 centroid(0.02, 0.0, 0.05);
+  const std::optional<Line> start = detail::table_normal_start(wall, Vec3::UnitZ(), centroid);
+  ASSERT_TRUE(start.has_value());
+  EXPECT_EQ(start->direction, Vec3::UnitZ());
+  EXPECT_NEAR((start->point - Vec3(0.012, -0.007, 0.05)).norm(), 0.0, 1e-9);
+
+  const Line upright{Vec3(0.012, -0.007, 0.05), Vec3::UnitZ()};
+  const Line tilted{upright.point, Vec3(std::sin(20 * kDeg), 0, std::cos(20 * kDeg))};
+  const RotationalOptions o;
+  const detail::StartVerdict v = detail::arbitrate_starts(wall, tilted, upright, o);
+  EXPECT_NEAR(v.table_explained, 1.0, 1e-12);
+  EXPECT_LT(v.ransac_explained, v.table_explained - o.table_start_margin);
+  EXPECT_TRUE(v.table_wins);
+  Cloud lying;  // the same wall turned onto its side: axis along x
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()).toRotationMatrix();
+  for (std::size_t i = 0; i < wall.size(); ++i) {
+    lying.points.push_back(R * wall.points[i]);
+    lying.normals.push_back(R * wall.normals[i]);
+  }
+  const Line lying_axis{R * upright.point, R * upright.direction};
+  const detail::StartVerdict w = detail::arbitrate_starts(lying, lying_axis, Line{R * upright.point, Vec3::UnitZ()}, o);
+  EXPECT_NEAR(w.ransac_explained, 1.0, 1e-12);
+  EXPECT_FALSE(w.table_wins);
+}
+
+// The reported axis points away from a table in any frame (here up = −y) and passes through the
+// foot of the centroid; without a table it is oriented to +z, +x, +y.
+TEST(RotationalSteps, ReportedAxisPointsAwayFromTheTable) {
+  const Line refined{Vec3(0.1, 0.0, 0.2), Vec3(0, 2, 0)};
+  const Vec3 centroid(0.3, 0.5, 0.1);
+  const Line plain = detail::reported_axis(refined, std::nullopt, centroid);
+  EXPECT_EQ(plain.direction, Vec3::UnitY());
+  EXPECT_EQ(plain.point, Vec3(0.1, 0.5, 0.2));
+  const Line tabled = detail::reported_axis(refined, Plane{-Vec3::UnitY(), 0.0}, centroid);
+  EXPECT_EQ(tabled.direction, -Vec3::UnitY());
+  EXPECT_EQ(tabled.point, Vec3(0.1, 0.5, 0.2));
+  EXPECT_EQ(detail::oriented(Vec3(0, 0, -3)), Vec3::UnitZ());
+  EXPECT_EQ(detail::oriented(Vec3(-1, 0, 0)), Vec3::UnitX());
+}
+
+// Step 4's pieces on a mug-like profile: a 40 mm outer wall over 100 mm, a 36 mm inner wall from
+// 10 mm up (a 10 mm base). The bins give both radii, the gaps close, the inner wall is kept, and
+// the curve (closed along the axis at the bottom, open at the top) has the area of the outer
+// rectangle less the inner one between the bin centres.
+TEST(RotationalSteps, ProfileBinsAndTheClosedCurveOfAMug) {
+  const double bin = 0.002;
+  EXPECT_EQ(detail::hole_tolerance_bins(0.002), 2);
+  EXPECT_EQ(detail::hole_tolerance_bins(0.001), 4);
+  EXPECT_EQ(detail::hole_tolerance_bins(0.01), 1);
+  EXPECT_DOUBLE_EQ(detail::bin_centre(0.1, 0.002, 3), 0.107);
+  std::vector<double> gaps{NAN, 1.0, NAN, NAN, 4.0, NAN};
+  EXPECT_EQ(detail::fill_gaps(gaps), std::make_pair(1, 4));
+  EXPECT_DOUBLE_EQ(gaps[2], 2.0);
+  EXPECT_DOUBLE_EQ(gaps[3], 3.0);
+  EXPECT_TRUE(std::isnan(gaps[5]));
+  std::vector<double> empty(3, NAN);
+  EXPECT_EQ(detail::fill_gaps(empty), std::make_pair(-1, -1));
+
+  std::vector<detail::RhSample> s = wall_samples(0.04, 0.0, 0.1, 0.0005, 1.0);
+  const std::vector<detail::RhSample> inner = wall_samples(0.036, 0.01, 0.1, 0.0005, -1.0);
+  s.insert(s.end(), inner.begin(), inner.end());
+  const double h_hi = s.back().h;  // the highest sample
+  detail::ProfileWalls w = detail::wall_radii(s, 0.0, h_hi, bin);
+  ASSERT_EQ(w.r_out.size(), 50u);
+  for (double r : w.r_out) EXPECT_DOUBLE_EQ(r, 0.04);
+  EXPECT_TRUE(std::isnan(w.r_in[4]));
+  EXPECT_DOUBLE_EQ(w.r_in[5], 0.036);
+  EXPECT_EQ(w.outer_bins, 50);
+  EXPECT_EQ(w.inner_bins, 45);
+  detail::close_gaps(w);
+  EXPECT_TRUE(w.hollow);
+  EXPECT_EQ(w.o_first, 0);
+  EXPECT_EQ(w.o_last, 49);
+  EXPECT_EQ(w.i_first, 5);
+  EXPECT_EQ(w.i_last, 49);
+  const detail::ProfileCurve c = detail::closed_profile(w);
+  EXPECT_TRUE(c.hollow);
+  const double hb = detail::bin_centre(0, bin, 0), ht = detail::bin_centre(0, bin, 49),
+               hi = detail::bin_centre(0, bin, 5);
+  EXPECT_EQ(c.polygon.front(), Vec2(0.0, hb));
+  EXPECT_EQ(c.polygon.back(), Vec2(0.0, hi));
+  EXPECT_NEAR(polygon_area(c.polygon), 0.04 * (ht - hb) - 0.036 * (ht - hi), 1e-12);
+
+  // Seen only from inside, the inside becomes the outside: a solid.
+  detail::ProfileWalls from_inside = detail::wall_radii(inner, 0.0, h_hi, bin);
+  EXPECT_EQ(from_inside.inner_bins, 0);
+  EXPECT_EQ(from_inside.outer_bins, 45);
+  EXPECT_DOUBLE_EQ(from_inside.r_out[5], 0.036);
+}
+
+// Step 4 with a table: a roll (60 mm outside, 20 mm inside) seen only from 50 mm up continues
+// both walls down to the table at h = 0 (a through hole) with a base between them, and its curve
+// is the ring's rectangle. table_height finds the table only under an upright enough axis.
+TEST(RotationalSteps, WallsOfARollContinueDownToTheTable) {
+  RotationalOptions o;
+  o.table = Plane{Vec3::UnitZ(), 0.0};
+  const Line up{Vec3(0, 0, 0.05), Vec3::UnitZ()};
+  EXPECT_DOUBLE_EQ(detail::table_height(o, up, 0.01), -0.05);
+  EXPECT_TRUE(std::isnan(detail::table_height(o, {up.point, -Vec3::UnitZ()}, 0.01)));  // table above
+  EXPECT_TRUE(std::isnan(detail::table_height(o, {up.point, Vec3(std::sin(30 * kDeg), 0, std::cos(30 * kDeg))}, 0.01)));
+  EXPECT_TRUE(std::isnan(detail::table_height(o, up, -0.049)));  // within a bin of the lowest point
+  EXPECT_TRUE(std::isnan(detail::table_height(RotationalOptions{}, up, 0.01)));
+
+  const double bin = 0.002;
+  std::vector<detail::RhSample> s = wall_samples(0.06, 0.05, 0.1, 0.0005, 1.0);
+  const std::vector<detail::RhSample> inner = wall_samples(0.02, 0.05, 0.1, 0.0005, -1.0);
+  s.insert(s.end(), inner.begin(), inner.end());
+  detail::ProfileWalls w = detail::wall_radii(s, 0.0, s.back().h, bin);
+  detail::close_gaps(w);
+  ASSERT_EQ(w.r_out.size(), 50u);
+  ASSERT_EQ(w.o_first, 25);
+  ASSERT_TRUE(w.hollow);
+  const std::vector<detail::RhSample> added = detail::continue_to_table(w, 0.001);
+  EXPECT_EQ(w.o_first, 0);
+  EXPECT_EQ(w.i_first, 0);
+  int outer = 0, inner_wall = 0, base = 0;
+  for (const detail::RhSample& a : added) {
+    if (a.nr == 1.0) {
+      ++outer;
+      EXPECT_DOUBLE_EQ(a.r, 0.06);
+      EXPECT_LT(a.h, 0.05);
+    }
+    if (a.nr == -1.0) {
+      ++inner_wall;
+      EXPECT_DOUBLE_EQ(a.r, 0.02);
+    }
+    if (a.nh == -1.0) {
+      ++base;
+      EXPECT_EQ(a.h, 0.0);
+      EXPECT_GT(a.r, 0.02);
+      EXPECT_LT(a.r, 0.06);
+    }
+  }
+  EXPECT_EQ(outer, 25);
+  EXPECT_EQ(inner_wall, 25);
+  EXPECT_EQ(base, 40);
+  for (int b = 0; b < 25; ++b) EXPECT_DOUBLE_EQ(w.r_in[b], 0.02);
+  const detail::ProfileCurve c = detail::closed_profile(w);
+  EXPECT_TRUE(c.hollow);
+  const double hb = detail::bin_centre(0, bin, 0), ht = detail::bin_centre(0, bin, 49);
+  EXPECT_NEAR(polygon_area(c.polygon), (0.06 - 0.02) * (ht - hb), 1e-12);
+  EXPECT_TRUE(detail::continue_to_table(w, 0.001).empty());  // already at the table
+
+  // The whole step on a cylinder wall seen from 60 mm up, axis 50 mm above the table: the curve
+  // reaches the table's bin and closes along the axis.
+  Cloud wall = cylinder_wall(Vec2(0, 0), 0.033, 0.06, 2 * kPi, 2000);
+  for (Vec3& p : wall.points) p.z() += 0.06;
+  const detail::Profile p = detail::profile_curve(detail::rh_samples(wall, up), up, o);
+  ASSERT_FALSE(p.curve.polygon.empty());
+  EXPECT_FALSE(p.curve.hollow);
+  EXPECT_EQ(p.curve.polygon.front(), Vec2(0.0, detail::bin_centre(-0.05, o.profile_bin, 0)));
+  EXPECT_FALSE(p.continued.empty());
+}
+
+// (r, h) of a point about an axis with its normal's components; step 5 merges samples per cell
+// and revolves them into copies at the same radius and height, normals unit.
+TEST(RotationalSteps, RevolvedSamplesKeepTheirRadiusAndHeight) {
+  Cloud c;
+  c.points = {Vec3(0.03, 0.04, 0.25), Vec3(0.0, 0.0, 0.1)};
+  c.normals = {Vec3(0.6, 0.8, 0.0), Vec3(0.0, 0.0, 2.0)};
+  const Line axis{Vec3(0, 0, 0.05), Vec3::UnitZ()};
+  const std::vector<detail::RhSample> s = detail::rh_samples(c, axis);
+  EXPECT_DOUBLE_EQ(s[0].r, 0.05);
+  EXPECT_DOUBLE_EQ(s[0].h, 0.2);
+  EXPECT_DOUBLE_EQ(s[0].nr, 1.0);
+  EXPECT_DOUBLE_EQ(s[0].nh, 0.0);
+  EXPECT_EQ(s[1].nr, 0.0);  // on the axis
+  EXPECT_DOUBLE_EQ(s[1].nh, 1.0);
+
+  const std::vector<detail::RhSample> pair{{0.0101, 0.0201, 1.0, 0.0}, {0.0109, 0.0209, 0.0, 1.0}, {0.03, 0.0, 0.0, 0.0}};
+  const std::vector<detail::RhSample> merged = detail::merged_cells(pair, 0.001);
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_DOUBLE_EQ(merged[0].r, 0.0105);
+  EXPECT_DOUBLE_EQ(merged[0].nr, 0.5);
+  EXPECT_DOUBLE_EQ(merged[0].nh, 0.5);
+  EXPECT_EQ(detail::merged_cells(pair, 0.0).size(), 3u);
+
+  const Line tilted{Vec3(0.1, 0.2, 0.3), Vec3(1, 1, 1).normalized()};
+  const Cloud rev = detail::revolve(pair, tilted, 12);
+  ASSERT_EQ(rev.size(), 36u);
+  for (std::size_t i = 0; i < rev.size(); ++i) {
+    const detail::RhSample& o = pair[i % 3];
+    EXPECT_NEAR(tilted.distance(rev.points[i]), o.r, 1e-12);
+    EXPECT_NEAR((rev.points[i] - tilted.point).dot(tilted.direction), o.h, 1e-12);
+    EXPECT_NEAR(rev.normals[i].norm(), 1.0, 1e-12);
+  }
+  // A vanishing normal becomes the radial direction.
+  EXPECT_NEAR(rev.normals[2].dot(rev.points[2] - tilted.point), 0.03, 1e-12);
 }
