@@ -1,5 +1,5 @@
 symgrasp_module(io
-  SOURCES mesh_import.cpp mesh_check.cpp mesh_export.cpp config.cpp dataset.cpp procedural.cpp cloud_io.cpp images.cpp
+  SOURCES mesh_import.cpp mesh_check.cpp ply_format.cpp mesh_export.cpp config.cpp dataset.cpp procedural.cpp cloud_io.cpp images.cpp
           isolated_import.cpp scene_check.cpp
   PUBLIC symgrasp::core
   PRIVATE assimp::assimp yaml-cpp fmt::fmt spdlog::spdlog opencv_core opencv_imgproc opencv_imgcodecs

@@ -16,40 +16,14 @@
 #include <sstream>
 
 #include "io/io.hpp"
+#include "io/ply_format.hpp"
 
 namespace symgrasp::io {
 namespace {
 
-struct Property {
-  std::string name, type;  // type: float, double, uchar, int, ...
-};
-
-std::size_t type_size(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
-}
-
-double read_binary(const char* p, const std::string& t) {
-  if (t == "float" || t == "float32") { float f; std::memcpy(&f, p, 4); return f; }
-  if (t == "double" || t == "float64") { double d; std::memcpy(&d, p, 8); return d; }
-  if (t == "int" || t == "int32") { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-  if (t == "uint" || t == "uint32") { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-  if (t == "short" || t == "int16") { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-  if (t == "ushort" || t == "uint16") { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-  if (t == "char" || t == "int8") return double(static_cast<signed char>(*p));
-  return double(static_cast<unsigned char>(*p));
-}
-
-// A whole token as a count (decimal, >= 0); false on anything else ("-1", "12abc", "1e3").
-bool parse_count(const std::string& s, std::size_t& out) {
-  if (s.empty() || s.size() > 19 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    return false;
-  out = std::stoull(s);
-  return true;
-}
+// PCD's binary columns are decoded as the PLY scalar types of the same size and kind.
+using ply::PlyType;
+using ply::parse_decimal_count;
 
 // A whole token as a number; PCD writes missing values as nan.
 bool parse_number(const std::string& s, double& out) {
@@ -59,8 +33,8 @@ bool parse_number(const std::string& s, double& out) {
   return end == s.c_str() + s.size();
 }
 
-// Header lines of `data` up to and including the one for which `last` is true; `body` is the
-// byte offset after it (data.size() when the file ends there), npos when no line matched.
+// Visits the lines of `data` ('\n', a trailing '\r' removed) until `visit` returns true; returns
+// the byte offset after that line (data.size() when the file ends there), npos when none did.
 template <typename F>
 std::size_t header_lines(const std::string& data, F&& visit) {
   std::size_t pos = 0;
@@ -126,170 +100,212 @@ std::string slurp(const fs::path& path) {
   return ss.str();
 }
 
+// ---------------------------------------------------------------------------------------------
+// PLY (ply_format.hpp): the header read tolerantly; the vertex element's values, ascii or binary
+// little endian.
+
+/// The vertex element of a cloud PLY: the properties of every element named "vertex", in order,
+/// and the count of the last.
+struct PlyVertices {
+  std::size_t count = 0;
+  std::vector<ply::PlyProperty> properties;
+};
+
+/// The vertices the header declares; refused when another element with items comes before them
+/// (its values would be read as vertices).
+PlyVertices ply_vertices(const ply::PlyHeader& header, const std::string& file) {
+  PlyVertices v;
+  bool other_before_vertex = false;
+  for (const ply::PlyElement& e : header.elements) {
+    if (e.name == "vertex") {
+      v.count = e.count;
+      v.properties.insert(v.properties.end(), e.properties.begin(), e.properties.end());
+    } else if (v.count == 0 && e.count > 0) {
+      other_before_vertex = true;
+    }
+  }
+  if (other_before_vertex) throw InputError(file + ": the vertex element must come first");
+  return v;
+}
+
+/// Ascii vertices: the values as one stream of words, line breaks anywhere.
+Cloud read_ascii_ply_vertices(const std::string& data, std::size_t body, const PlyVertices& vertices, const Columns& c,
+                              const std::string& file) {
+  Cloud cloud;
+  std::vector<double> v(vertices.properties.size());
+  std::istringstream in(data.substr(body));
+  for (std::size_t i = 0; i < vertices.count; ++i) {
+    for (auto& x : v) {
+      std::string tok;
+      if (!(in >> tok) || !parse_number(tok, x))
+        throw InputError(fmt::format("{}: vertex {} is truncated or not numeric", file, i + 1));
+    }
+    add_point(cloud, v, c, fmt::format("{}: vertex {}", file, i + 1));
+  }
+  return cloud;
+}
+
+/// Binary little-endian vertices, their count checked against the bytes present first.
+Cloud read_binary_ply_vertices(const std::string& data, std::size_t body, const PlyVertices& vertices,
+                               const Columns& c, const std::string& file) {
+  std::size_t stride = 0;
+  for (const auto& p : vertices.properties) stride += ply::ply_size(p.type);
+  if (vertices.count > (data.size() - body) / stride)  // overflow-free: vertices * stride > bytes left
+    throw InputError(fmt::format("{}: truncated: {} vertices of {} bytes announced, {} bytes present", file,
+                                 vertices.count, stride, data.size() - body));
+  Cloud cloud;
+  std::vector<double> v(vertices.properties.size());
+  ply::BinaryReader in(std::string_view(data).substr(body), false);
+  for (std::size_t i = 0; i < vertices.count; ++i) {
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = in.real(vertices.properties[k].type);
+    add_point(cloud, v, c, fmt::format("{}: vertex {}", file, i + 1));
+  }
+  return cloud;
+}
+
 Cloud read_ply(const std::string& data, const std::string& file) {
-  if (data.rfind("ply", 0) != 0) throw InputError(file + ": not a PLY file (no 'ply' magic)");
-  std::string format;
-  std::size_t vertices = 0;
-  std::vector<Property> props;
-  bool in_vertex = false, other_before_vertex = false, first = true;
-  const std::size_t body = header_lines(data, [&](const std::string& line) {
-    if (first) { first = false; return false; }  // "ply"
+  const ply::PlyHeader header = ply::read_ply_header(data, file, ply::PlyReading::kTolerant);
+  const PlyVertices vertices = ply_vertices(header, file);
+  std::vector<std::string> names;
+  for (const auto& p : vertices.properties) names.push_back(p.name);
+  const Columns c = find_columns(names, file);
+  if (header.format == "ascii") return read_ascii_ply_vertices(data, header.body, vertices, c, file);
+  if (header.format == "binary_little_endian") return read_binary_ply_vertices(data, header.body, vertices, c, file);
+  throw InputError(file + ": PLY format '" + header.format + "' is not supported (ascii or binary_little_endian)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// PCD (PCL's point cloud format, v0.7): a header of FIELDS SIZE TYPE COUNT ... POINTS, then DATA
+// ascii or binary.
+
+/// The header lines the reader uses, as written.
+struct PcdHeader {
+  std::string encoding;  ///< DATA's word: ascii, binary, ...
+  std::vector<std::string> fields, types;
+  std::vector<std::size_t> sizes, counts;
+  std::size_t points = 0;
+  bool have_points = false;
+  std::size_t body = std::string::npos;  ///< byte offset after the DATA line
+};
+
+/// The counts of a SIZE or COUNT line after its key.
+void read_pcd_counts(std::istringstream& ls, const std::string& key, std::vector<std::size_t>& out, const std::string& file) {
+  std::string item;
+  while (ls >> item) {
+    std::size_t n = 0;
+    if (!parse_decimal_count(item, n)) throw InputError(file + ": " + key + " value '" + item + "' is not a count");
+    out.push_back(n);
+  }
+}
+
+/// The header up to its DATA line ('#' comments and unknown keys skipped), its lists of equal
+/// length (COUNT defaults to 1 per field).
+PcdHeader read_pcd_header(const std::string& data, const std::string& file) {
+  PcdHeader h;
+  h.body = header_lines(data, [&](const std::string& line) {
+    if (line.empty() || line[0] == '#') return false;
     std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    if (word == "format") ls >> format;
-    else if (word == "element") {
-      std::string name, count_text;
-      ls >> name >> count_text;
-      std::size_t count = 0;
-      if (!parse_count(count_text, count))
-        throw InputError(file + ": element '" + name + "' has no valid count ('" + count_text + "')");
-      in_vertex = name == "vertex";
-      if (in_vertex) vertices = count;
-      else if (vertices == 0 && count > 0) other_before_vertex = true;
-    } else if (word == "property" && in_vertex) {
-      std::string type, name;
-      ls >> type;
-      if (type == "list") throw InputError(file + ": list properties in the vertex element are not supported");
-      ls >> name;
-      if (type_size(type) == 0) throw InputError(file + ": unknown PLY property type '" + type + "'");
-      props.push_back({name, type});
-    } else if (word == "end_header") {
+    std::string key, item;
+    ls >> key;
+    if (key == "FIELDS") while (ls >> item) h.fields.push_back(item);
+    else if (key == "SIZE") read_pcd_counts(ls, key, h.sizes, file);
+    else if (key == "TYPE") while (ls >> item) h.types.push_back(item);
+    else if (key == "COUNT") read_pcd_counts(ls, key, h.counts, file);
+    else if (key == "POINTS") {
+      std::string n;
+      ls >> n;
+      if (!parse_decimal_count(n, h.points)) throw InputError(file + ": POINTS '" + n + "' is not a count");
+      h.have_points = true;
+    } else if (key == "DATA") {
+      ls >> h.encoding;
       return true;
     }
     return false;
   });
-  if (body == std::string::npos) throw InputError(file + ": the PLY header has no 'end_header' line (truncated?)");
-  if (other_before_vertex) throw InputError(file + ": the vertex element must come first");
-  std::vector<std::string> names;
-  for (const auto& p : props) names.push_back(p.name);
-  const Columns c = find_columns(names, file);
+  if (h.fields.empty() || h.body == std::string::npos) throw InputError(file + ": not a PCD file (no FIELDS or DATA line)");
+  if (!h.have_points) throw InputError(file + ": the PCD header has no POINTS line");
+  if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
+  if (h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() || h.counts.size() != h.fields.size())
+    throw InputError(file + ": FIELDS, SIZE, TYPE and COUNT disagree in length");
+  return h;
+}
+
+/// The columns of a PCD file: one per value, with its scalar type.
+struct PcdColumns {
+  std::vector<std::string> names;  ///< the field's name, or name_0, name_1, ... for a multi-count field
+  std::vector<PlyType> types;
+};
+
+/// Multi-count fields expanded into columns; each (TYPE, SIZE) must be one the reader decodes, or
+/// the columns after it would be read at the wrong offsets.
+PcdColumns pcd_columns(const PcdHeader& h, const std::string& file) {
+  PcdColumns out;
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    const std::string& type = h.types[i];
+    const std::size_t size = h.sizes[i];
+    PlyType t = PlyType::kFloat32;
+    if (type == "F" && (size == 4 || size == 8)) t = size == 8 ? PlyType::kFloat64 : PlyType::kFloat32;
+    else if (type == "U" && (size == 1 || size == 2 || size == 4)) t = size == 1 ? PlyType::kUInt8 : size == 2 ? PlyType::kUInt16 : PlyType::kUInt32;
+    else if (type == "I" && (size == 1 || size == 2 || size == 4)) t = size == 1 ? PlyType::kInt8 : size == 2 ? PlyType::kInt16 : PlyType::kInt32;
+    else
+      throw InputError(fmt::format("{}: field '{}' has TYPE {} SIZE {}: supported are F 4, F 8, U/I 1, 2, 4", file,
+                                   h.fields[i], type, size));
+    if (h.counts[i] < 1 || h.counts[i] > 4096)
+      throw InputError(fmt::format("{}: field '{}' has COUNT {} (expected 1 to 4096)", file, h.fields[i], h.counts[i]));
+    for (std::size_t k = 0; k < h.counts[i]; ++k) {
+      out.names.push_back(h.counts[i] == 1 ? h.fields[i] : h.fields[i] + "_" + std::to_string(k));
+      out.types.push_back(t);
+    }
+  }
+  return out;
+}
+
+/// Ascii points, one stream of words; points with a NaN coordinate (PCD's missing points) are skipped.
+Cloud read_ascii_pcd_points(const std::string& data, const PcdHeader& h, std::size_t columns, const Columns& c,
+                            const std::string& file) {
   Cloud cloud;
-  std::vector<double> v(props.size());
-  if (format == "ascii") {
-    std::istringstream in(data.substr(body));
-    for (std::size_t i = 0; i < vertices; ++i) {
-      for (auto& x : v) {
-        std::string tok;
-        if (!(in >> tok) || !parse_number(tok, x))
-          throw InputError(fmt::format("{}: vertex {} is truncated or not numeric", file, i + 1));
-      }
-      add_point(cloud, v, c, fmt::format("{}: vertex {}", file, i + 1));
+  std::vector<double> v(columns);
+  std::istringstream in(data.substr(h.body));
+  for (std::size_t i = 0; i < h.points; ++i) {
+    for (auto& x : v) {
+      std::string tok;
+      if (!(in >> tok)) throw InputError(fmt::format("{}: point {} is truncated", file, i + 1));
+      if (!parse_number(tok, x)) throw InputError(fmt::format("{}: point {}: '{}' is not a number", file, i + 1, tok));
     }
-  } else if (format == "binary_little_endian") {
-    std::size_t stride = 0;
-    for (const auto& p : props) stride += type_size(p.type);
-    if (vertices > (data.size() - body) / stride)  // overflow-free: vertices * stride > bytes left
-      throw InputError(fmt::format("{}: truncated: {} vertices of {} bytes announced, {} bytes present", file, vertices,
-                                   stride, data.size() - body));
-    const char* base = data.data() + body;
-    for (std::size_t i = 0; i < vertices; ++i) {
-      std::size_t at = 0;
-      for (std::size_t k = 0; k < props.size(); ++k) {
-        v[k] = read_binary(base + i * stride + at, props[k].type);
-        at += type_size(props[k].type);
-      }
-      add_point(cloud, v, c, fmt::format("{}: vertex {}", file, i + 1));
-    }
-  } else {
-    throw InputError(file + ": PLY format '" + format + "' is not supported (ascii or binary_little_endian)");
+    if (!Vec3(v[c.x], v[c.y], v[c.z]).allFinite()) continue;  // PCD marks missing points with NaN
+    add_point(cloud, v, c, fmt::format("{}: point {}", file, i + 1));
+  }
+  return cloud;
+}
+
+/// Binary (little-endian) points, their count checked against the bytes present first; points
+/// with a NaN coordinate are skipped.
+Cloud read_binary_pcd_points(const std::string& data, const PcdHeader& h, const PcdColumns& columns, const Columns& c,
+                             const std::string& file) {
+  std::size_t stride = 0;
+  for (const PlyType t : columns.types) stride += ply::ply_size(t);
+  if (h.points > (data.size() - h.body) / stride)  // overflow-free: points * stride > bytes left
+    throw InputError(fmt::format("{}: truncated binary PCD data: {} points of {} bytes announced, {} bytes present",
+                                 file, h.points, stride, data.size() - h.body));
+  Cloud cloud;
+  std::vector<double> v(columns.types.size());
+  ply::BinaryReader in(std::string_view(data).substr(h.body), false);
+  for (std::size_t i = 0; i < h.points; ++i) {
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = in.real(columns.types[k]);
+    if (!Vec3(v[c.x], v[c.y], v[c.z]).allFinite()) continue;
+    add_point(cloud, v, c, fmt::format("{}: point {}", file, i + 1));
   }
   return cloud;
 }
 
 Cloud read_pcd(const std::string& data, const std::string& file) {
-  std::string encoding;
-  std::vector<std::string> fields, types;
-  std::vector<std::size_t> sizes, counts;
-  std::size_t points = 0;
-  bool have_points = false;
-  auto counts_of = [&](std::istringstream& ls, const std::string& key, std::vector<std::size_t>& out) {
-    std::string item;
-    while (ls >> item) {
-      std::size_t n = 0;
-      if (!parse_count(item, n)) throw InputError(file + ": " + key + " value '" + item + "' is not a count");
-      out.push_back(n);
-    }
-  };
-  const std::size_t body = header_lines(data, [&](const std::string& line) {
-    if (line.empty() || line[0] == '#') return false;
-    std::istringstream ls(line);
-    std::string key, item;
-    ls >> key;
-    if (key == "FIELDS") while (ls >> item) fields.push_back(item);
-    else if (key == "SIZE") counts_of(ls, key, sizes);
-    else if (key == "TYPE") while (ls >> item) types.push_back(item);
-    else if (key == "COUNT") counts_of(ls, key, counts);
-    else if (key == "POINTS") {
-      std::string n;
-      ls >> n;
-      if (!parse_count(n, points)) throw InputError(file + ": POINTS '" + n + "' is not a count");
-      have_points = true;
-    } else if (key == "DATA") {
-      ls >> encoding;
-      return true;
-    }
-    return false;
-  });
-  if (fields.empty() || body == std::string::npos) throw InputError(file + ": not a PCD file (no FIELDS or DATA line)");
-  if (!have_points) throw InputError(file + ": the PCD header has no POINTS line");
-  if (counts.empty()) counts.assign(fields.size(), 1);
-  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
-    throw InputError(file + ": FIELDS, SIZE, TYPE and COUNT disagree in length");
-  // Expand multi-count fields into columns; each (TYPE, SIZE) must be one the reader decodes, or
-  // the columns after it would be read at the wrong offsets.
-  std::vector<std::string> names;
-  std::vector<std::string> col_types;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    std::string t;
-    if (types[i] == "F" && (sizes[i] == 4 || sizes[i] == 8)) t = sizes[i] == 8 ? "double" : "float";
-    else if (types[i] == "U" && (sizes[i] == 1 || sizes[i] == 2 || sizes[i] == 4)) t = sizes[i] == 1 ? "uchar" : sizes[i] == 2 ? "ushort" : "uint";
-    else if (types[i] == "I" && (sizes[i] == 1 || sizes[i] == 2 || sizes[i] == 4)) t = sizes[i] == 1 ? "char" : sizes[i] == 2 ? "short" : "int";
-    else
-      throw InputError(fmt::format("{}: field '{}' has TYPE {} SIZE {}: supported are F 4, F 8, U/I 1, 2, 4", file,
-                                   fields[i], types[i], sizes[i]));
-    if (counts[i] < 1 || counts[i] > 4096)
-      throw InputError(fmt::format("{}: field '{}' has COUNT {} (expected 1 to 4096)", file, fields[i], counts[i]));
-    for (std::size_t k = 0; k < counts[i]; ++k) {
-      names.push_back(counts[i] == 1 ? fields[i] : fields[i] + "_" + std::to_string(k));
-      col_types.push_back(t);
-    }
-  }
-  const Columns c = find_columns(names, file);
-  Cloud cloud;
-  std::vector<double> v(names.size());
-  if (encoding == "ascii") {
-    std::istringstream in(data.substr(body));
-    for (std::size_t i = 0; i < points; ++i) {
-      for (auto& x : v) {
-        std::string tok;
-        if (!(in >> tok)) throw InputError(fmt::format("{}: point {} is truncated", file, i + 1));
-        if (!parse_number(tok, x)) throw InputError(fmt::format("{}: point {}: '{}' is not a number", file, i + 1, tok));
-      }
-      if (!Vec3(v[c.x], v[c.y], v[c.z]).allFinite()) continue;  // PCD marks missing points with NaN
-      add_point(cloud, v, c, fmt::format("{}: point {}", file, i + 1));
-    }
-  } else if (encoding == "binary") {
-    std::size_t stride = 0;
-    for (const auto& t : col_types) stride += type_size(t);
-    if (points > (data.size() - body) / stride)  // overflow-free: points * stride > bytes left
-      throw InputError(fmt::format("{}: truncated binary PCD data: {} points of {} bytes announced, {} bytes present",
-                                   file, points, stride, data.size() - body));
-    for (std::size_t i = 0; i < points; ++i) {
-      std::size_t at = 0;
-      for (std::size_t k = 0; k < v.size(); ++k) {
-        v[k] = read_binary(data.data() + body + i * stride + at, col_types[k]);
-        at += type_size(col_types[k]);
-      }
-      if (!Vec3(v[c.x], v[c.y], v[c.z]).allFinite()) continue;
-      add_point(cloud, v, c, fmt::format("{}: point {}", file, i + 1));
-    }
-  } else {
-    throw InputError(file + ": PCD DATA '" + encoding + "' is not supported (ascii or binary)");
-  }
-  return cloud;
+  const PcdHeader h = read_pcd_header(data, file);
+  const PcdColumns columns = pcd_columns(h, file);
+  const Columns c = find_columns(columns.names, file);
+  if (h.encoding == "ascii") return read_ascii_pcd_points(data, h, columns.names.size(), c, file);
+  if (h.encoding == "binary") return read_binary_pcd_points(data, h, columns, c, file);
+  throw InputError(file + ": PCD DATA '" + h.encoding + "' is not supported (ascii or binary)");
 }
-
 Cloud read_text(const std::string& data, const std::string& file) {
   std::istringstream in(data);
   std::string line;

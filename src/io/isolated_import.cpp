@@ -121,38 +121,26 @@ Mesh decode_mesh(const std::string& bytes, const std::string& source) {
   return mesh;
 }
 
-Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits) {
-  const std::string name = path.string();
-  const fs::path helper = helper_path();
-  int out_pipe[2], err_pipe[2];
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0) throw std::runtime_error("cannot create a pipe: " + errno_text(errno));
-  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
-    const int e = errno;
-    ::close(out_pipe[0]), ::close(out_pipe[1]);
-    throw std::runtime_error("cannot create a pipe: " + errno_text(e));
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
-  const std::string memory = std::to_string(limits.memory_bytes), cpu = std::to_string(limits.cpu_seconds),
-                    file_bytes = std::to_string(limits.max_file_bytes);
-  const std::string helper_s = helper.string();
-  std::vector<char*> argv{const_cast<char*>(helper_s.c_str()), const_cast<char*>("--memory-bytes"),
-                          const_cast<char*>(memory.c_str()), const_cast<char*>("--cpu-seconds"),
-                          const_cast<char*>(cpu.c_str()), const_cast<char*>("--max-file-bytes"),
-                          const_cast<char*>(file_bytes.c_str())};
+namespace {
+
+/// The helper's command line: the program, its limits (and test fault), then `--` and the mesh.
+std::vector<std::string> helper_arguments(const std::string& helper, const ImportLimits& limits, const std::string& file) {
+  std::vector<std::string> args{helper,
+                                "--memory-bytes", std::to_string(limits.memory_bytes),
+                                "--cpu-seconds", std::to_string(limits.cpu_seconds),
+                                "--max-file-bytes", std::to_string(limits.max_file_bytes)};
   if (!limits.test_fault.empty()) {
-    argv.push_back(const_cast<char*>("--test-fault"));
-    argv.push_back(const_cast<char*>(limits.test_fault.c_str()));
+    args.push_back("--test-fault");
+    args.push_back(limits.test_fault);
   }
-  const std::string file = name;
-  argv.push_back(const_cast<char*>("--"));
-  argv.push_back(const_cast<char*>(file.c_str()));
-  argv.push_back(nullptr);
-  // The environment as it is, except that a sanitizer build's helper dies of its signals like a
-  // release build's (ASan would catch SIGSEGV and exit 1) and skips the leak check of a crash.
+  args.push_back("--");
+  args.push_back(file);
+  return args;
+}
+
+/// The environment as it is, except that a sanitizer build's helper dies of its signals like a
+/// release build's (ASan would catch SIGSEGV and exit 1) and skips the leak check of a crash.
+std::vector<std::string> helper_environment() {
   std::vector<std::string> env_strings;
   std::string asan = "ASAN_OPTIONS=handle_segv=0:handle_sigbus=0:handle_abort=0:detect_leaks=0";
   for (char** e = environ; e && *e; ++e) {
@@ -160,30 +148,73 @@ Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits) {
     else env_strings.emplace_back(*e);
   }
   env_strings.push_back(asan);
-  std::vector<char*> envp;
-  for (auto& e : env_strings) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = -1;
-  const int spawned = ::posix_spawn(&pid, helper_s.c_str(), &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  if (spawned != 0) {
-    ::close(out_pipe[0]), ::close(err_pipe[0]);
-    throw std::runtime_error("cannot start the mesh importer " + helper_s + ": " + errno_text(spawned));
+  return env_strings;
+}
+
+/// Null-terminated pointers to `strings`, as posix_spawn takes argv and envp.
+std::vector<char*> c_strings(std::vector<std::string>& strings) {
+  std::vector<char*> out;
+  for (auto& s : strings) out.push_back(s.data());
+  out.push_back(nullptr);
+  return out;
+}
+
+/// The read (0) and write (1) ends of the pipes for the helper's standard output and error.
+struct HelperPipes {
+  int out[2], err[2];
+};
+
+/// Opens both pipes (close-on-exec), closing the first if the second fails.
+HelperPipes open_pipes() {
+  HelperPipes p;
+  if (::pipe2(p.out, O_CLOEXEC) != 0) throw std::runtime_error("cannot create a pipe: " + errno_text(errno));
+  if (::pipe2(p.err, O_CLOEXEC) != 0) {
+    const int e = errno;
+    ::close(p.out[0]), ::close(p.out[1]);
+    throw std::runtime_error("cannot create a pipe: " + errno_text(e));
   }
-  // Read both pipes until they close, the answer grows past its bound, or the clock runs out.
+  return p;
+}
+
+/// Starts the helper with standard input from /dev/null and its output and errors into the
+/// pipes, whose write ends are closed here.
+pid_t spawn_helper(const std::string& helper, std::vector<std::string> args, std::vector<std::string> env,
+                   const HelperPipes& pipes) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, pipes.out[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, pipes.err[1], 2);
+  std::vector<char*> argv = c_strings(args), envp = c_strings(env);
+  pid_t pid = -1;
+  const int spawned = ::posix_spawn(&pid, helper.c_str(), &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipes.out[1]);
+  ::close(pipes.err[1]);
+  if (spawned != 0) {
+    ::close(pipes.out[0]), ::close(pipes.err[0]);
+    throw std::runtime_error("cannot start the mesh importer " + helper + ": " + errno_text(spawned));
+  }
+  return pid;
+}
+
+/// What the helper wrote, and why reading stopped early if it did.
+struct HelperOutput {
   std::string out, err;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(limits.wall_seconds);
-  const std::size_t max_answer = std::size_t(limits.memory_bytes);
   bool timed_out = false, too_large = false;
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+};
+
+/// Reads both pipes until they close, the answer grows past `max_answer` (errors past 64 KiB are
+/// dropped), or `wall_seconds` run out. Closed pipes get fd -1; the rest stay open.
+HelperOutput read_helper_output(pollfd (&fds)[2], double wall_seconds, std::size_t max_answer) {
+  HelperOutput o;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wall_seconds);
   int open_fds = 2;
   char buffer[1 << 16];
   while (open_fds > 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
-      timed_out = true;
+      o.timed_out = true;
       break;
     }
     const int ready = ::poll(fds, 2, int(std::min<long long>(left, 1000)));
@@ -193,9 +224,9 @@ Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits) {
       if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       const ssize_t n = ::read(fds[k].fd, buffer, sizeof buffer);
       if (n > 0) {
-        std::string& sink = k == 0 ? out : err;
+        std::string& sink = k == 0 ? o.out : o.err;
         if (sink.size() + std::size_t(n) > (k == 0 ? max_answer : std::size_t(1) << 16)) {
-          if (k == 0) too_large = true;
+          if (k == 0) o.too_large = true;
         } else {
           sink.append(buffer, std::size_t(n));
         }
@@ -205,21 +236,35 @@ Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits) {
         --open_fds;
       }
     }
-    if (too_large) break;
+    if (o.too_large) break;
   }
-  if (timed_out || too_large) ::kill(pid, SIGKILL);
+  return o;
+}
+
+/// Ends the helper: killed when it was cut off, its pipes closed, its exit status collected.
+int finish_helper(pid_t pid, pollfd (&fds)[2], bool kill) {
+  if (kill) ::kill(pid, SIGKILL);
   for (auto& f : fds)
     if (f.fd >= 0) ::close(f.fd);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  auto message = [&] {
-    std::string m = err;
-    while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
-    return m;
-  };
-  if (timed_out) throw InputError(fmt::format("{}: the importer timed out after {:g} s", name, limits.wall_seconds));
-  if (too_large) throw InputError(fmt::format("{}: the importer's answer exceeded {} bytes", name, max_answer));
+  return status;
+}
+
+/// The helper's error output without its trailing newlines and spaces.
+std::string trimmed(std::string m) {
+  while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+  return m;
+}
+
+/// Throws the refusal (InputError naming the file) or failure that the helper's end means:
+/// cut off, a signal (CPU limit, kill, crash), out of memory, not runnable, its own refusal, a
+/// failure; returns for a clean exit.
+void check_helper_end(int status, const HelperOutput& o, const std::string& name, const std::string& helper,
+                      const ImportLimits& limits, std::size_t max_answer) {
+  if (o.timed_out) throw InputError(fmt::format("{}: the importer timed out after {:g} s", name, limits.wall_seconds));
+  if (o.too_large) throw InputError(fmt::format("{}: the importer's answer exceeded {} bytes", name, max_answer));
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     if (sig == SIGXCPU)
@@ -232,14 +277,28 @@ Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits) {
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code == kImporterOutOfMemory)
     throw InputError(fmt::format("{}: the importer exceeded {:.3g} GB of memory", name, double(limits.memory_bytes) / 1e9));
-  if (code == 127) throw std::runtime_error("cannot run the mesh importer " + helper_s + ": " + message());
-  if (code == 2 && !message().empty()) throw InputError(message());  // the helper's refusal names the file
+  const std::string message = trimmed(o.err);
+  if (code == 127) throw std::runtime_error("cannot run the mesh importer " + helper + ": " + message);
+  if (code == 2 && !message.empty()) throw InputError(message);  // the helper's refusal names the file
   if (code != 0) {
-    std::string first = message();
-    first = first.substr(0, first.find('\n'));
+    const std::string first = message.substr(0, message.find('\n'));
     throw InputError(fmt::format("{}: the importer failed (exit {}){}", name, code, first.empty() ? "" : ": " + first));
   }
-  return decode_mesh(out, name);
+}
+
+}  // namespace
+
+Mesh import_mesh_isolated(const fs::path& path, const ImportLimits& limits) {
+  const std::string name = path.string();
+  const std::string helper = helper_path().string();
+  const HelperPipes pipes = open_pipes();
+  const pid_t pid = spawn_helper(helper, helper_arguments(helper, limits, name), helper_environment(), pipes);
+  const std::size_t max_answer = std::size_t(limits.memory_bytes);
+  pollfd fds[2] = {{pipes.out[0], POLLIN, 0}, {pipes.err[0], POLLIN, 0}};
+  const HelperOutput o = read_helper_output(fds, limits.wall_seconds, max_answer);
+  const int status = finish_helper(pid, fds, o.timed_out || o.too_large);
+  check_helper_end(status, o, name, helper, limits, max_answer);
+  return decode_mesh(o.out, name);
 }
 
 }  // namespace symgrasp::io

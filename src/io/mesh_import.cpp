@@ -270,9 +270,10 @@ Mesh import_mesh(const fs::path& path) {
   return import_mesh_isolated(path, import_limits());
 }
 
-NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,
-                              const std::string& format_hint) {
-  NormalizedMesh out;
+namespace {
+
+/// Refuses a mesh without faces, with NaN or Inf coordinates, or with a face naming no vertex.
+void check_mesh_content(const Mesh& mesh, const std::string& source) {
   if (mesh.faces.empty()) throw InputError(source + ": the mesh has no faces");
   for (const Vec3& v : mesh.vertices)
     if (!v.allFinite()) throw InputError(source + ": vertex coordinates include NaN or Inf");
@@ -280,25 +281,29 @@ NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const
     for (int k = 0; k < 3; ++k)
       if (f[k] < 0 || std::size_t(f[k]) >= mesh.vertices.size())
         throw InputError(source + ": a face refers to a vertex that does not exist");
+}
 
-  // Units first, so that the weld tolerance and the size checks are in metres.
+/// The unit of the file's coordinates: `units`, or for kAuto millimetres when the largest extent
+/// is 2 units or more (with a warning), metres otherwise.
+LengthUnit resolve_units(const Mesh& mesh, LengthUnit units, std::vector<std::string>& warnings) {
   const double raw_extent = bounding_box(mesh.vertices).extents().maxCoeff();
-  LengthUnit unit = options.units;
+  LengthUnit unit = units;
   if (unit == LengthUnit::kAuto) {
     unit = raw_extent >= 2.0 ? LengthUnit::kMillimetre : LengthUnit::kMetre;
     if (unit == LengthUnit::kMillimetre)
-      out.warnings.push_back("units: auto read the mesh as millimetres (largest extent " +
-                             std::to_string(raw_extent) + " units); set `units` to be sure");
+      warnings.push_back("units: auto read the mesh as millimetres (largest extent " +
+                         std::to_string(raw_extent) + " units); set `units` to be sure");
   }
-  out.units_used = unit;
-  double scale = metres_per_unit(unit);
-  for (Vec3& v : mesh.vertices) v *= scale;
+  return unit;
+}
 
+/// Welds vertices (dropping the faces that collapse) and refuses a mesh whose faces all have
+/// zero area. Zero-area faces with three distinct corners (needles on collinear points) stay:
+/// they are part of the surface's topology, and removing them would open a closed scan.
+void weld_and_check_faces(Mesh& mesh, double weld_tolerance, const std::string& source, NormalizedMesh& out) {
   const std::size_t before = mesh.faces.size();
-  out.welded_vertices = weld_vertices(mesh, options.weld_tolerance);  // drops faces that collapsed
+  out.welded_vertices = weld_vertices(mesh, weld_tolerance);
   out.dropped_faces = before - mesh.faces.size();
-  // Zero-area faces with three distinct corners (needles on collinear points) stay: they are
-  // part of the surface's topology, and removing them would open a closed scan.
   std::size_t zero_area = 0;
   for (const auto& f : mesh.faces) {
     const Vec3& a = mesh.vertices[f[0]];
@@ -309,16 +314,22 @@ NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const
   if (out.dropped_faces > 0)
     out.warnings.push_back(std::to_string(out.dropped_faces) + " faces collapsed by the vertex weld were removed");
   if (zero_area > 0) out.warnings.push_back(std::to_string(zero_area) + " zero-area faces");
+}
 
-  std::string up = options.up;
-  if (up == "auto") {
-    const std::string hint = lower(format_hint);
-    up = (hint == ".gltf" || hint == ".glb" || hint == ".dae") ? "y" : "z";
-  }
+/// The file's up axis: `up`, or for "auto" y for glTF, GLB and Collada and z for the rest.
+std::string resolve_up(const std::string& up, const std::string& format_hint) {
+  if (up != "auto") return up;
+  const std::string hint = lower(format_hint);
+  return (hint == ".gltf" || hint == ".glb" || hint == ".dae") ? "y" : "z";
+}
+
+/// Turns `up` to +z, scales to options.scale_to_max_extent (updating `scale`) or refuses an
+/// absurd size, and moves the mesh to rest on z = 0, centred in x-y. Returns that shift.
+Vec3 place_in_object_frame(Mesh& mesh, const std::string& up, const MeshImportOptions& options, LengthUnit unit,
+                           double& scale, const std::string& source) {
   Pose R = Pose::Identity();
   R.linear() = up_to_z(up, source);
   for (Vec3& v : mesh.vertices) v = R * v;
-
   Box3 box = bounding_box(mesh.vertices);
   const double extent = box.extents().maxCoeff();
   if (options.scale_to_max_extent > 0.0) {
@@ -332,21 +343,19 @@ NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const
   }
   const Vec3 shift(-box.center().x(), -box.center().y(), -box.min.z());
   for (Vec3& v : mesh.vertices) v += shift;
+  return shift;
+}
 
-  Pose T = Pose::Identity();
-  T.linear() = up_to_z(up, source);
-  T.translation() = shift;
-  out.object_T_file = T;
-  out.scale = scale;
-  out.mesh = std::move(mesh);
+/// Warnings for non-manifold and misoriented edges and for a large mesh. A closed, consistently
+/// oriented surface with negative volume has every face pointing inward (a mirrored export): its
+/// faces are turned outward, as Mesh promises, so that volumes and normals hold.
+void check_topology(NormalizedMesh& out) {
   const MeshTopology topo = mesh_topology(out.mesh);
   if (topo.non_manifold_edges > 0)
     out.warnings.push_back(std::to_string(topo.non_manifold_edges) + " non-manifold edges");
   if (topo.misoriented_edges > 0)
     out.warnings.push_back(std::to_string(topo.misoriented_edges) +
                            " edges whose two faces disagree in orientation");
-  // A closed, consistently oriented surface with negative volume has every face pointing inward
-  // (a mirrored export): turn them outward, as Mesh promises, so that volumes and normals hold.
   if (topo.watertight() && topo.oriented()) {
     const double volume = signed_volume(out.mesh);
     if (volume < 0.0) {
@@ -358,6 +367,29 @@ NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const
   if (out.mesh.faces.size() > kLargeMeshFaces)
     out.warnings.push_back("large mesh: " + std::to_string(out.mesh.faces.size()) + " faces (more than " +
                            std::to_string(kLargeMeshFaces) + "): ray casting and evaluation will be slow");
+}
+
+}  // namespace
+
+NormalizedMesh normalize_mesh(Mesh mesh, const MeshImportOptions& options, const std::string& source,
+                              const std::string& format_hint) {
+  NormalizedMesh out;
+  check_mesh_content(mesh, source);
+  // Units first, so that the weld tolerance and the size checks are in metres.
+  const LengthUnit unit = resolve_units(mesh, options.units, out.warnings);
+  out.units_used = unit;
+  double scale = metres_per_unit(unit);
+  for (Vec3& v : mesh.vertices) v *= scale;
+  weld_and_check_faces(mesh, options.weld_tolerance, source, out);
+  const std::string up = resolve_up(options.up, format_hint);
+  const Vec3 shift = place_in_object_frame(mesh, up, options, unit, scale, source);
+  Pose T = Pose::Identity();
+  T.linear() = up_to_z(up, source);
+  T.translation() = shift;
+  out.object_T_file = T;
+  out.scale = scale;
+  out.mesh = std::move(mesh);
+  check_topology(out);
   return out;
 }
 

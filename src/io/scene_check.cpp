@@ -125,25 +125,35 @@ std::size_t component_count(const std::string& type) {
   return 0;
 }
 
-void check_gltf(std::string_view bytes, bool glb, const std::string& source, const fs::path& folder, std::uintmax_t max_bytes) {
-  std::string_view json_text = bytes, bin;
-  if (glb) {
-    if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF") throw InputError(source + ": not a GLB file (no 'glTF' magic)");
-    if (le32(bytes, 4) != 2) throw InputError(fmt::format("{}: GLB version {} (2 expected)", source, le32(bytes, 4)));
-    if (le32(bytes, 8) != bytes.size())
-      throw InputError(fmt::format("{}: the GLB header says {} bytes, the file has {}", source, le32(bytes, 8), bytes.size()));
-    const std::uint64_t json_length = le32(bytes, 12);
-    if (le32(bytes, 16) != 0x4E4F534Au || 20 + json_length > bytes.size())
-      throw InputError(source + ": the GLB's first chunk is not a JSON chunk within the file");
-    json_text = bytes.substr(20, json_length);
-    const std::uint64_t next = 20 + ((json_length + 3) & ~std::uint64_t(3));
-    if (next + 8 <= bytes.size()) {
-      const std::uint64_t bin_length = le32(bytes, next);
-      if (le32(bytes, next + 4) != 0x004E4942u || next + 8 + bin_length > bytes.size())
-        throw InputError(source + ": the GLB's second chunk is not a BIN chunk within the file");
-      bin = bytes.substr(next + 8, bin_length);
-    }
+/// The chunks of a GLB file.
+struct GlbChunks {
+  std::string_view json, bin;  ///< bin empty when the file has no BIN chunk
+};
+
+/// The GLB header (magic, version 2, the total length) and its JSON and optional BIN chunks,
+/// each within the file.
+GlbChunks read_glb_chunks(std::string_view bytes, const std::string& source) {
+  GlbChunks out;
+  if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF") throw InputError(source + ": not a GLB file (no 'glTF' magic)");
+  if (le32(bytes, 4) != 2) throw InputError(fmt::format("{}: GLB version {} (2 expected)", source, le32(bytes, 4)));
+  if (le32(bytes, 8) != bytes.size())
+    throw InputError(fmt::format("{}: the GLB header says {} bytes, the file has {}", source, le32(bytes, 8), bytes.size()));
+  const std::uint64_t json_length = le32(bytes, 12);
+  if (le32(bytes, 16) != 0x4E4F534Au || 20 + json_length > bytes.size())
+    throw InputError(source + ": the GLB's first chunk is not a JSON chunk within the file");
+  out.json = bytes.substr(20, json_length);
+  const std::uint64_t next = 20 + ((json_length + 3) & ~std::uint64_t(3));
+  if (next + 8 <= bytes.size()) {
+    const std::uint64_t bin_length = le32(bytes, next);
+    if (le32(bytes, next + 4) != 0x004E4942u || next + 8 + bin_length > bytes.size())
+      throw InputError(source + ": the GLB's second chunk is not a BIN chunk within the file");
+    out.bin = bytes.substr(next + 8, bin_length);
   }
+  return out;
+}
+
+/// The glTF JSON document: an object, nested at most 64 levels.
+Json parse_gltf_json(std::string_view json_text, const std::string& source) {
   Json doc;
   try {
     doc = Json::parse(json_text.begin(), json_text.end(), [&](int depth, Json::parse_event_t, Json&) {
@@ -154,39 +164,67 @@ void check_gltf(std::string_view bytes, bool glb, const std::string& source, con
     throw InputError(fmt::format("{}: not valid glTF JSON: {}", source, e.what()));
   }
   if (!doc.is_object()) throw InputError(source + ": a glTF document is a JSON object");
-  auto array = [&](const char* key) -> const Json& {
-    static const Json empty = Json::array();
-    if (!doc.contains(key)) return empty;
-    if (!doc.at(key).is_array()) throw InputError(fmt::format("{}: '{}' must be an array", source, key));
-    return doc.at(key);
-  };
-  const Json &buffers = array("buffers"), &views = array("bufferViews"), &accessors = array("accessors"),
-             &meshes = array("meshes");
-  std::vector<std::string> data(buffers.size());
-  std::vector<std::uint64_t> buffer_length(buffers.size());
+  return doc;
+}
+
+/// The document's array `key`, an empty one when absent.
+const Json& gltf_array(const Json& doc, const char* key, const std::string& source) {
+  static const Json empty = Json::array();
+  if (!doc.contains(key)) return empty;
+  if (!doc.at(key).is_array()) throw InputError(fmt::format("{}: '{}' must be an array", source, key));
+  return doc.at(key);
+}
+
+/// Every buffer's bytes and declared byteLength.
+struct GltfBuffers {
+  std::vector<std::string> data;
+  std::vector<std::uint64_t> length;
+};
+
+/// The bytes of every buffer, at least as many as its byteLength.
+GltfBuffers read_gltf_buffers(const Json& buffers, std::string_view bin, bool glb, const fs::path& folder,
+                              std::uintmax_t max_bytes, const std::string& source) {
+  GltfBuffers out;
+  out.data.resize(buffers.size());
+  out.length.resize(buffers.size());
   for (std::size_t i = 0; i < buffers.size(); ++i) {
     const std::string where = fmt::format("{}: buffers[{}]", source, i);
-    buffer_length[i] = uint_field(buffers[i], "byteLength", 0, where);
-    data[i] = buffer_bytes(buffers[i], i, bin, glb, folder, max_bytes, source);
-    if (data[i].size() < buffer_length[i])
-      throw InputError(fmt::format("{}: byteLength {} but {} bytes present", where, buffer_length[i], data[i].size()));
+    out.length[i] = uint_field(buffers[i], "byteLength", 0, where);
+    out.data[i] = buffer_bytes(buffers[i], i, bin, glb, folder, max_bytes, source);
+    if (out.data[i].size() < out.length[i])
+      throw InputError(fmt::format("{}: byteLength {} but {} bytes present", where, out.length[i], out.data[i].size()));
   }
-  struct View {
-    std::size_t buffer;
-    std::uint64_t offset, length, stride;
-  };
-  std::vector<View> view_of(views.size());
+  return out;
+}
+
+/// A buffer view: a byte range of one buffer, with its stride (0: tightly packed).
+struct GltfView {
+  std::size_t buffer;
+  std::uint64_t offset, length, stride;
+};
+
+/// The buffer views, each inside its buffer, strides 4..252.
+std::vector<GltfView> check_gltf_views(const Json& views, const GltfBuffers& buffers, const std::string& source) {
+  std::vector<GltfView> view_of(views.size());
   for (std::size_t i = 0; i < views.size(); ++i) {
     const std::string where = fmt::format("{}: bufferViews[{}]", source, i);
-    View v{std::size_t(uint_field(views[i], "buffer", ~0ull, where)), uint_field(views[i], "byteOffset", 0, where),
-           uint_field(views[i], "byteLength", 0, where), uint_field(views[i], "byteStride", 0, where)};
-    if (v.buffer >= buffers.size()) throw InputError(where + ": 'buffer' names no buffer");
-    if (v.offset > buffer_length[v.buffer] || v.length > buffer_length[v.buffer] - v.offset)
+    GltfView v{std::size_t(uint_field(views[i], "buffer", ~0ull, where)), uint_field(views[i], "byteOffset", 0, where),
+               uint_field(views[i], "byteLength", 0, where), uint_field(views[i], "byteStride", 0, where)};
+    if (v.buffer >= buffers.length.size()) throw InputError(where + ": 'buffer' names no buffer");
+    const std::uint64_t length = buffers.length[v.buffer];
+    if (v.offset > length || v.length > length - v.offset)
       throw InputError(fmt::format("{}: bytes {}..{} lie outside buffer {} ({} bytes)", where, v.offset, v.offset + v.length,
-                                   v.buffer, buffer_length[v.buffer]));
+                                   v.buffer, length));
     if (v.stride != 0 && (v.stride < 4 || v.stride > 252)) throw InputError(where + ": 'byteStride' must be 4..252");
     view_of[i] = v;
   }
+  return view_of;
+}
+
+/// The accessors: known types, count >= 1, not sparse, their elements inside their buffer view
+/// (offset + stride (count - 1) + element size, without overflow). Returns their counts.
+std::vector<std::uint64_t> check_gltf_accessors(const Json& accessors, const std::vector<GltfView>& views,
+                                                const std::string& source) {
   std::vector<std::uint64_t> count_of(accessors.size());
   for (std::size_t i = 0; i < accessors.size(); ++i) {
     const Json& a = accessors[i];
@@ -202,48 +240,71 @@ void check_gltf(std::string_view bytes, bool glb, const std::string& source, con
     if (!a.contains("bufferView")) continue;  // all zeros
     const std::uint64_t vi = uint_field(a, "bufferView", 0, where);
     if (vi >= views.size()) throw InputError(where + ": 'bufferView' names no buffer view");
-    const View& v = view_of[vi];
+    const GltfView& v = views[vi];
     const std::uint64_t element = cb * cc, stride = v.stride ? v.stride : element;
     const std::uint64_t offset = uint_field(a, "byteOffset", 0, where);
-    // offset + stride (count - 1) + element <= view length, without overflow
     if (offset > v.length || element > v.length - offset || (count - 1) > (v.length - offset - element) / stride)
       throw InputError(fmt::format("{}: {} elements of {} bytes (stride {}) from byte {} do not fit its buffer view of {} bytes",
                                    where, count, element, stride, offset, v.length));
   }
-  // Every primitive's attributes and indices name accessors; indices stay below the positions.
+  return count_of;
+}
+
+/// What the primitives are checked against: the accessors, their views, counts and bytes.
+struct GltfData {
+  const Json& accessors;
+  const std::vector<GltfView>& views;
+  const std::vector<std::uint64_t>& count_of;
+  const std::vector<std::string>& buffers;
+};
+
+/// One primitive: its attributes name accessors; its indices, when stored, are unsigned and
+/// every one below the POSITION count.
+void check_gltf_primitive(const Json& prim, const std::string& where, const GltfData& d) {
+  if (!prim.is_object() || !prim.contains("attributes") || !prim.at("attributes").is_object())
+    throw InputError(where + ": no attributes");
+  std::uint64_t positions = 0;
+  for (const auto& [name, index] : prim.at("attributes").items()) {
+    if (!index.is_number_unsigned() || index.get<std::uint64_t>() >= d.accessors.size())
+      throw InputError(fmt::format("{}: attribute {} names no accessor", where, name));
+    if (name == "POSITION") positions = d.count_of[index.get<std::size_t>()];
+  }
+  if (!prim.contains("indices")) return;
+  const std::uint64_t ai = uint_field(prim, "indices", 0, where);
+  if (ai >= d.accessors.size()) throw InputError(where + ": 'indices' names no accessor");
+  const Json& a = d.accessors[ai];
+  if (!a.contains("bufferView")) return;
+  const std::uint64_t type = uint_field(a, "componentType", 0, where);
+  if (type != 5121 && type != 5123 && type != 5125)
+    throw InputError(where + ": indices must be unsigned byte, short or int");
+  const GltfView& v = d.views[uint_field(a, "bufferView", 0, where)];
+  const std::size_t cb = component_bytes(type);
+  const std::uint64_t stride = v.stride ? v.stride : cb, start = v.offset + uint_field(a, "byteOffset", 0, where);
+  const std::string& bytes = d.buffers[v.buffer];
+  for (std::uint64_t k = 0; k < d.count_of[ai]; ++k) {
+    std::uint32_t index = 0;
+    std::memcpy(&index, bytes.data() + start + k * stride, cb);
+    if (index >= positions)
+      throw InputError(fmt::format("{}: index {} of {} is {}, but there are {} positions", where, k, d.count_of[ai], index, positions));
+  }
+}
+
+void check_gltf(std::string_view bytes, bool glb, const std::string& source, const fs::path& folder, std::uintmax_t max_bytes) {
+  GlbChunks chunks{bytes, {}};
+  if (glb) chunks = read_glb_chunks(bytes, source);
+  const Json doc = parse_gltf_json(chunks.json, source);
+  const Json &buffers = gltf_array(doc, "buffers", source), &views = gltf_array(doc, "bufferViews", source),
+             &accessors = gltf_array(doc, "accessors", source), &meshes = gltf_array(doc, "meshes", source);
+  const GltfBuffers data = read_gltf_buffers(buffers, chunks.bin, glb, folder, max_bytes, source);
+  const std::vector<GltfView> view_of = check_gltf_views(views, data, source);
+  const std::vector<std::uint64_t> count_of = check_gltf_accessors(accessors, view_of, source);
+  const GltfData d{accessors, view_of, count_of, data.data};
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     if (!meshes[m].is_object() || !meshes[m].contains("primitives") || !meshes[m].at("primitives").is_array())
       throw InputError(fmt::format("{}: meshes[{}] has no primitives array", source, m));
     const Json& prims = meshes[m].at("primitives");
-    for (std::size_t p = 0; p < prims.size(); ++p) {
-      const std::string where = fmt::format("{}: meshes[{}].primitives[{}]", source, m, p);
-      if (!prims[p].is_object() || !prims[p].contains("attributes") || !prims[p].at("attributes").is_object())
-        throw InputError(where + ": no attributes");
-      std::uint64_t positions = 0;
-      for (const auto& [name, index] : prims[p].at("attributes").items()) {
-        if (!index.is_number_unsigned() || index.get<std::uint64_t>() >= accessors.size())
-          throw InputError(fmt::format("{}: attribute {} names no accessor", where, name));
-        if (name == "POSITION") positions = count_of[index.get<std::size_t>()];
-      }
-      if (!prims[p].contains("indices")) continue;
-      const std::uint64_t ai = uint_field(prims[p], "indices", 0, where);
-      if (ai >= accessors.size()) throw InputError(where + ": 'indices' names no accessor");
-      const Json& a = accessors[ai];
-      if (!a.contains("bufferView")) continue;
-      const std::uint64_t type = uint_field(a, "componentType", 0, where);
-      if (type != 5121 && type != 5123 && type != 5125)
-        throw InputError(where + ": indices must be unsigned byte, short or int");
-      const View& v = view_of[uint_field(a, "bufferView", 0, where)];
-      const std::size_t cb = component_bytes(type);
-      const std::uint64_t stride = v.stride ? v.stride : cb, start = v.offset + uint_field(a, "byteOffset", 0, where);
-      const std::string& d = data[v.buffer];
-      for (std::uint64_t k = 0; k < count_of[ai]; ++k) {
-        std::uint32_t index = 0;
-        std::memcpy(&index, d.data() + start + k * stride, cb);
-        if (index >= positions)
-          throw InputError(fmt::format("{}: index {} of {} is {}, but there are {} positions", where, k, count_of[ai], index, positions));
-      }
-    }
+    for (std::size_t p = 0; p < prims.size(); ++p)
+      check_gltf_primitive(prims[p], fmt::format("{}: meshes[{}].primitives[{}]", source, m, p), d);
   }
 }
 
@@ -257,27 +318,24 @@ std::vector<std::string> tokens(const char* text) {
   return out;
 }
 
-void check_collada(std::string_view bytes, const std::string& source) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size(), pugi::parse_default, pugi::encoding_auto);
-  if (!parsed) throw InputError(fmt::format("{}: not valid XML at byte {}: {}", source, parsed.offset, parsed.description()));
-  const pugi::xml_node root = doc.child("COLLADA");
-  if (!root) throw InputError(source + ": no <COLLADA> root element");
-  auto count_attr = [&](const pugi::xml_node& n, const char* attr, std::uint64_t fallback) {
-    const pugi::xml_attribute a = n.attribute(attr);
-    if (!a) return fallback;
-    const std::string v = a.value();
-    if (v.empty() || v.size() > 12 || v.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError(fmt::format("{}: <{}> {}=\"{}\": expected a whole number below 10^12", source, n.name(), attr, v));
-    return std::uint64_t(std::stoull(v));
-  };
-  // Arrays: their count against the values present; every value a finite number.
+/// The whole-number attribute `attr` of `n` (below 10^12; absent: `fallback`).
+std::uint64_t count_attr(const pugi::xml_node& n, const char* attr, std::uint64_t fallback, const std::string& source) {
+  const pugi::xml_attribute a = n.attribute(attr);
+  if (!a) return fallback;
+  const std::string v = a.value();
+  if (v.empty() || v.size() > 12 || v.find_first_not_of("0123456789") != std::string::npos)
+    throw InputError(fmt::format("{}: <{}> {}=\"{}\": expected a whole number below 10^12", source, n.name(), attr, v));
+  return std::uint64_t(std::stoull(v));
+}
+
+/// Arrays: their count against the values present; every value a finite number. Returns each
+/// array's size by id.
+std::map<std::string, std::uint64_t> check_collada_arrays(const pugi::xml_document& doc, const std::string& source) {
   std::map<std::string, std::uint64_t> array_size;
-  std::uint64_t largest_accessor = 0;
   for (const pugi::xpath_node& x : doc.select_nodes("//float_array | //int_array")) {
     const pugi::xml_node a = x.node();
     const std::vector<std::string> values = tokens(a.child_value());
-    const std::uint64_t count = count_attr(a, "count", values.size());
+    const std::uint64_t count = count_attr(a, "count", values.size(), source);
     if (count != values.size())
       throw InputError(fmt::format("{}: <{} id=\"{}\"> count=\"{}\" but {} values", source, a.name(), a.attribute("id").value(),
                                    count, values.size()));
@@ -289,15 +347,21 @@ void check_collada(std::string_view bytes, const std::string& source) {
     }
     array_size[a.attribute("id").value()] = values.size();
   }
-  // Accessors: offset + stride (count - 1) + params within their array.
+  return array_size;
+}
+
+/// Accessors: offset + stride (count - 1) + params within their array. Returns the largest count.
+std::uint64_t check_collada_accessors(const pugi::xml_document& doc, const std::map<std::string, std::uint64_t>& array_size,
+                                      const std::string& source) {
+  std::uint64_t largest_accessor = 0;
   for (const pugi::xpath_node& x : doc.select_nodes("//accessor")) {
     const pugi::xml_node a = x.node();
     std::string ref = a.attribute("source").value();
     if (!ref.empty() && ref[0] == '#') ref.erase(0, 1);
     const auto it = array_size.find(ref);
     if (it == array_size.end()) throw InputError(fmt::format("{}: <accessor source=\"#{}\"> names no array", source, ref));
-    const std::uint64_t count = count_attr(a, "count", 0), stride = count_attr(a, "stride", 1),
-                        offset = count_attr(a, "offset", 0);
+    const std::uint64_t count = count_attr(a, "count", 0, source), stride = count_attr(a, "stride", 1, source),
+                        offset = count_attr(a, "offset", 0, source);
     std::uint64_t params = 0;
     for (pugi::xml_node p = a.child("param"); p; p = p.next_sibling("param")) ++params;
     if (stride < params || stride == 0)
@@ -307,42 +371,55 @@ void check_collada(std::string_view bytes, const std::string& source) {
                                    source, ref, count, stride, offset, it->second));
     largest_accessor = std::max(largest_accessor, count);
   }
-  // Primitives: every index within the largest accessor, and as many indices as the counts say.
-  for (const char* kind : {"triangles", "polylist", "polygons", "lines", "linestrips", "trifans", "tristrips"}) {
-    for (const pugi::xpath_node& x : doc.select_nodes((std::string("//") + kind).c_str())) {
-      const pugi::xml_node prim = x.node();
-      std::uint64_t inputs = 0;
-      for (pugi::xml_node in = prim.child("input"); in; in = in.next_sibling("input"))
-        inputs = std::max(inputs, count_attr(in, "offset", 0) + 1);
-      std::uint64_t indices = 0;
-      for (pugi::xml_node p = prim.child("p"); p; p = p.next_sibling("p")) {
-        for (const std::string& t : tokens(p.child_value())) {
-          if (t.empty() || t.size() > 12 || t.find_first_not_of("0123456789") != std::string::npos ||
-              std::stoull(t) >= largest_accessor)
-            throw InputError(fmt::format("{}: <{}> index '{}' is not a whole number below {} (the largest accessor's count)",
-                                         source, kind, t, largest_accessor));
-          ++indices;
-        }
-      }
-      const std::uint64_t count = count_attr(prim, "count", 0);
-      std::uint64_t corners = 0;
-      if (std::string(kind) == "triangles") corners = 3 * count;
-      if (std::string(kind) == "polylist") {
-        const std::vector<std::string> vcount = tokens(prim.child("vcount").child_value());
-        if (vcount.size() != count) throw InputError(fmt::format("{}: <polylist> count=\"{}\" but {} vcount values", source, count, vcount.size()));
-        for (const std::string& v : vcount) {
-          if (v.empty() || v.size() > 6 || v.find_first_not_of("0123456789") != std::string::npos)
-            throw InputError(fmt::format("{}: <polylist> vcount '{}' is not a whole number below 10^6", source, v));
-          corners += std::stoull(v);
-        }
-      }
-      if (corners && indices < corners * std::max<std::uint64_t>(inputs, 1))
-        throw InputError(fmt::format("{}: <{}> needs {} indices ({} corners x {} inputs), has {}", source, kind,
-                                     corners * std::max<std::uint64_t>(inputs, 1), corners, inputs, indices));
-    }
-  }
+  return largest_accessor;
 }
 
+/// One primitive of kind `kind`: every index a whole number below the largest accessor count,
+/// and as many indices as its count (triangles) or vcount (polylist) needs per input.
+void check_collada_primitive(const pugi::xml_node& prim, const char* kind, std::uint64_t largest_accessor,
+                             const std::string& source) {
+  std::uint64_t inputs = 0;
+  for (pugi::xml_node in = prim.child("input"); in; in = in.next_sibling("input"))
+    inputs = std::max(inputs, count_attr(in, "offset", 0, source) + 1);
+  std::uint64_t indices = 0;
+  for (pugi::xml_node p = prim.child("p"); p; p = p.next_sibling("p")) {
+    for (const std::string& t : tokens(p.child_value())) {
+      if (t.empty() || t.size() > 12 || t.find_first_not_of("0123456789") != std::string::npos ||
+          std::stoull(t) >= largest_accessor)
+        throw InputError(fmt::format("{}: <{}> index '{}' is not a whole number below {} (the largest accessor's count)",
+                                     source, kind, t, largest_accessor));
+      ++indices;
+    }
+  }
+  const std::uint64_t count = count_attr(prim, "count", 0, source);
+  std::uint64_t corners = 0;
+  if (std::string(kind) == "triangles") corners = 3 * count;
+  if (std::string(kind) == "polylist") {
+    const std::vector<std::string> vcount = tokens(prim.child("vcount").child_value());
+    if (vcount.size() != count) throw InputError(fmt::format("{}: <polylist> count=\"{}\" but {} vcount values", source, count, vcount.size()));
+    for (const std::string& v : vcount) {
+      if (v.empty() || v.size() > 6 || v.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError(fmt::format("{}: <polylist> vcount '{}' is not a whole number below 10^6", source, v));
+      corners += std::stoull(v);
+    }
+  }
+  if (corners && indices < corners * std::max<std::uint64_t>(inputs, 1))
+    throw InputError(fmt::format("{}: <{}> needs {} indices ({} corners x {} inputs), has {}", source, kind,
+                                 corners * std::max<std::uint64_t>(inputs, 1), corners, inputs, indices));
+}
+
+void check_collada(std::string_view bytes, const std::string& source) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size(), pugi::parse_default, pugi::encoding_auto);
+  if (!parsed) throw InputError(fmt::format("{}: not valid XML at byte {}: {}", source, parsed.offset, parsed.description()));
+  const pugi::xml_node root = doc.child("COLLADA");
+  if (!root) throw InputError(source + ": no <COLLADA> root element");
+  const std::map<std::string, std::uint64_t> array_size = check_collada_arrays(doc, source);
+  const std::uint64_t largest_accessor = check_collada_accessors(doc, array_size, source);
+  for (const char* kind : {"triangles", "polylist", "polygons", "lines", "linestrips", "trifans", "tristrips"})
+    for (const pugi::xpath_node& x : doc.select_nodes((std::string("//") + kind).c_str()))
+      check_collada_primitive(x.node(), kind, largest_accessor, source);
+}
 }  // namespace
 
 bool scene_format_is_checked(const std::string& extension) {

@@ -109,3 +109,37 @@ TEST(YcbDataset, EveryManifestMeshLoadsWithTheManifestSize) {
     }
   }
 }
+
+// A revolved profile is hollow when it never touches the axis (a roll) or some horizontal line
+// crosses its off-axis edges twice (a cup's inner wall); a solid of revolution is not. The ground
+// truth profile rests on z = 0 like the mesh.
+TEST(HouseholdDataset, HollownessOfRevolvedProfiles) {
+  const fs::path d = fs::temp_directory_path() / "symgrasp_test_hollowness";
+  fs::create_directories(d);
+  const fs::path p = d / "shapes.yaml";
+  {
+    std::ofstream out(p);
+    out << "objects:\n"
+           "  - {name: can, category: rotational, graspable_width: 0.06,\n"
+           "     revolve: {profile: [[0, 0.02], [0.03, 0.02], [0.03, 0.12], [0, 0.12]]}}\n"
+           "  - {name: roll, category: rotational, graspable_width: 0.01,\n"
+           "     revolve: {profile: [[0.02, 0.02], [0.03, 0.02], [0.03, 0.12], [0.02, 0.12]]}}\n"
+           "  - {name: cup, category: rotational, graspable_width: 0.005,\n"
+           "     revolve: {profile: [[0, 0.02], [0.04, 0.02], [0.04, 0.1], [0.035, 0.1], [0.035, 0.03], [0, 0.03]]}}\n"
+           "  - {name: ball, category: rotational, graspable_width: 0.05, spheroid: {radius: 0.03, half_height: 0.03}}\n";
+  }
+  const std::vector<io::ObjectSpec> objects = io::load_household_dataset(p);
+  ASSERT_EQ(objects.size(), 4u);
+  EXPECT_FALSE(objects[0].truth.hollow);
+  EXPECT_TRUE(objects[1].truth.hollow);
+  EXPECT_TRUE(objects[2].truth.hollow);
+  EXPECT_FALSE(objects[3].truth.hollow);
+  for (const io::ObjectSpec& o : objects) {
+    double lowest = 1e9;
+    for (const Vec2& q : o.truth.profile) lowest = std::min(lowest, q.y());
+    EXPECT_EQ(lowest, 0.0) << o.name;
+  }
+  EXPECT_NEAR(objects[0].truth.volume, kPi * 0.03 * 0.03 * 0.1, 1e-12);
+  EXPECT_NEAR(objects[3].truth.volume, 4.0 / 3.0 * kPi * 0.03 * 0.03 * 0.03, 1e-12);
+}
+

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "io/io.hpp"
+#include "io/ply_format.hpp"
 
 using namespace symgrasp;
 namespace fs = std::filesystem;
@@ -204,3 +205,110 @@ TEST(MeshImport, BrokenFilesAreRefusedNamingTheFile) {
   expect_error(d / "mesh.xyz123", "unsupported");
   expect_error(d, "not a regular file");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The one PLY header parser (io/ply_format.hpp), in the mesh pre-check's strict reading and the
+// cloud reader's tolerant one.
+
+namespace {
+std::string error_of_header(const std::string& bytes, io::ply::PlyReading reading) {
+  try {
+    io::ply::read_ply_header(bytes, "h.ply", reading);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(PlyFormat, EveryTypeNameRoundTripsWithItsSizeAndRange) {
+  using io::ply::PlyType;
+  for (PlyType t : {PlyType::kInt8, PlyType::kUInt8, PlyType::kInt16, PlyType::kUInt16, PlyType::kInt32,
+                    PlyType::kUInt32, PlyType::kFloat32, PlyType::kFloat64}) {
+    PlyType back = PlyType::kFloat64;
+    ASSERT_TRUE(io::ply::ply_type(io::ply::ply_name(t), back)) << io::ply::ply_name(t);
+    EXPECT_EQ(back, t);
+    if (io::ply::ply_integer(t))  // an integer type's range is what its bytes hold
+      EXPECT_EQ(double(io::ply::ply_max(t)) - double(io::ply::ply_min(t)) + 1, std::ldexp(1.0, 8 * int(io::ply::ply_size(t))));
+  }
+  io::ply::PlyType t;
+  EXPECT_TRUE(io::ply::ply_type("float64", t) && t == io::ply::PlyType::kFloat64);
+  EXPECT_TRUE(io::ply::ply_type("uint8", t) && t == io::ply::PlyType::kUInt8);
+  EXPECT_FALSE(io::ply::ply_type("int64", t));
+  EXPECT_FALSE(io::ply::ply_type("list", t));
+}
+
+TEST(PlyFormat, BinaryReaderDecodesBothByteOrdersToTheSameValues) {
+  using io::ply::PlyType;
+  const std::string le("\x01\x00\xfe\xff\x00\x00\xc0\x3f\x00\x00\x00\x00\x00\x00\xf0\xbf\xff", 17);
+  std::string be;
+  for (const auto& [at, n] : {std::pair<int, int>{0, 2}, {2, 2}, {4, 4}, {8, 8}, {16, 1}})
+    be += std::string(le.rbegin() + (17 - at - n), le.rbegin() + (17 - at));
+  io::ply::BinaryReader a(le, false), b(be, true);
+  const PlyType types[] = {PlyType::kUInt16, PlyType::kInt16, PlyType::kFloat32, PlyType::kFloat64, PlyType::kInt8};
+  const double expected[] = {1.0, -2.0, 1.5, -1.0, -1.0};
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_TRUE(a.has(io::ply::ply_size(types[k])));
+    EXPECT_EQ(a.real(types[k]), expected[k]) << k;
+    EXPECT_EQ(b.real(types[k]), expected[k]) << k;
+  }
+  EXPECT_EQ(a.remaining(), 0u);
+  EXPECT_FALSE(b.has(1));
+}
+
+TEST(PlyFormat, StrictHeaderGivesElementsPropertiesAndWhereTheBodyStarts) {
+  const std::string header = "ply\r\nformat binary_big_endian 1.0\ncomment x\nelement vertex 8\nproperty float x\n"
+                             "property\tdouble y\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  const io::ply::PlyHeader h = io::ply::read_ply_header(header + "BODY", "h.ply", io::ply::PlyReading::kStrict);
+  EXPECT_EQ(h.format, "binary_big_endian");
+  ASSERT_EQ(h.elements.size(), 2u);
+  EXPECT_EQ(h.elements[0].name, "vertex");
+  EXPECT_EQ(h.elements[0].count, 8u);
+  EXPECT_EQ(h.elements[0].line, 4u);
+  ASSERT_EQ(h.elements[0].properties.size(), 2u);
+  EXPECT_EQ(h.elements[0].properties[1].name, "y");
+  EXPECT_EQ(h.elements[0].properties[1].type, io::ply::PlyType::kFloat64);
+  ASSERT_EQ(h.elements[1].properties.size(), 1u);
+  EXPECT_TRUE(h.elements[1].properties[0].list);
+  EXPECT_EQ(h.elements[1].properties[0].count_type, io::ply::PlyType::kUInt8);
+  EXPECT_EQ(h.elements[1].properties[0].type, io::ply::PlyType::kInt32);
+  EXPECT_EQ(h.body, header.size());
+  EXPECT_EQ(h.body_line, 10u);
+}
+
+TEST(PlyFormat, StrictAndTolerantReadingsDifferAsTheirReadersDo) {
+  using io::ply::PlyReading;
+  // What the strict reading refuses, naming the line, the tolerant one passes over.
+  const std::string loose = "ply extra\nformat ascii 2.0\nunknown words\nproperty float q\nelement vertex 3 more\n"
+                            "property float x y\nelement face 1\nproperty list uchar int vertex_indices\nend_header now\n";
+  EXPECT_NE(error_of_header(loose, PlyReading::kStrict).find("the first line must be 'ply'"), std::string::npos);
+  const io::ply::PlyHeader h = io::ply::read_ply_header(loose, "h.ply", PlyReading::kTolerant);
+  EXPECT_EQ(h.format, "ascii");
+  ASSERT_EQ(h.elements.size(), 2u);
+  EXPECT_EQ(h.elements[0].count, 3u);
+  ASSERT_EQ(h.elements[0].properties.size(), 1u);  // a vertex property; the face's list is not read
+  EXPECT_EQ(h.elements[0].properties[0].name, "x");
+  EXPECT_TRUE(h.elements[1].properties.empty());
+  EXPECT_EQ(h.body, loose.size());
+  // Each reading's own refusals, in its own words.
+  const std::string base = "ply\nformat ascii 1.0\n";
+  EXPECT_EQ(error_of_header(base + "unknown\nend_header\n", PlyReading::kStrict), "h.ply:3: 'unknown' is not a PLY header keyword");
+  EXPECT_EQ(error_of_header(base + "element vertex +3\nend_header\n", PlyReading::kTolerant),
+            "h.ply: element 'vertex' has no valid count ('+3')");
+  EXPECT_EQ(error_of_header(base + "element vertex 3\nproperty list uchar int x\nend_header\n", PlyReading::kTolerant),
+            "h.ply: list properties in the vertex element are not supported");
+  EXPECT_EQ(error_of_header(base + "element vertex 1\n", PlyReading::kStrict),
+            "h.ply: the PLY header has no 'end_header' line (truncated, or not a PLY file)");
+  EXPECT_EQ(error_of_header(base + "element vertex 1\n", PlyReading::kTolerant),
+            "h.ply: the PLY header has no 'end_header' line (truncated?)");
+  EXPECT_EQ(error_of_header("ply\nelement vertex 1\nbinary\x01\n", PlyReading::kStrict),
+            "h.ply:3: binary bytes inside the PLY header (is 'end_header' missing?)");
+  EXPECT_EQ(error_of_header("ply\nelement v 1\nelement v 2\nend_header\n", PlyReading::kStrict),
+            "h.ply:3: element 'v' is declared twice");
+  EXPECT_EQ(error_of_header("plx\n", PlyReading::kTolerant), "h.ply: not a PLY file (no 'ply' magic)");
+  std::size_t n = 0;
+  EXPECT_TRUE(io::ply::parse_decimal_count("0042", n) && n == 42);
+  for (const char* bad : {"", "-1", "+3", "1e3", "12abc", "12345678901234567890"})
+    EXPECT_FALSE(io::ply::parse_decimal_count(bad, n)) << bad;
+}
+
