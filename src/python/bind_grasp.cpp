@@ -20,7 +20,36 @@ struct PyGrasp {
   std::optional<grasp::ArmReach::Solution> solution;
   double manipulability_initial = std::nan("");
   int search_moves = 0;
+  /// The arm and the search's ψ step of the plan (planned grasps with an arm), for `best_on_lattice`.
+  std::shared_ptr<const grasp::ArmReach> arm;
+  double delta_psi = 0.0;
+  mutable std::optional<std::optional<grasp::ArmReach::Solution>> lattice_best;  ///< computed on first access
 };
+
+/// The arm configuration of highest manipulability √det(J Jᵀ) among the grasp's feasible ones on the
+/// δψ lattice the eq. 4 search moves on (every pose variant, IK branch and feasible interval); nullopt
+/// without an arm or when none is feasible. A few hundred closed-form IK solves: done once, on first use.
+const std::optional<grasp::ArmReach::Solution>& best_on_lattice(const PyGrasp& p) {
+  if (p.lattice_best) return *p.lattice_best;
+  std::optional<grasp::ArmReach::Solution> best;
+  if (p.arm) {
+    for (const grasp::ArmReach::Feasible& f : p.arm->feasible(p.g)) {
+      const long lo = long(std::ceil(f.interval.lo / p.delta_psi - 1e-9));
+      const long hi = long(std::floor(f.interval.hi / p.delta_psi + 1e-9));
+      for (long k = lo; k <= hi; ++k) {
+        const auto s = p.arm->solve(p.g, f.variant, f.branch, double(k) * p.delta_psi);
+        if (s && (!best || s->manipulability > best->manipulability)) best = s;
+      }
+    }
+  }
+  p.lattice_best = best;
+  return *p.lattice_best;
+}
+
+/// The search's solution for its result; for a planned grasp, its best configuration on the lattice.
+const std::optional<grasp::ArmReach::Solution>& solution_of(const PyGrasp& g) {
+  return g.solution ? g.solution : best_on_lattice(g);
+}
 
 py::array_t<double> pair_to_array(const std::array<Vec3, 2>& v) {
   py::array_t<double> a({2, 3});
@@ -57,14 +86,19 @@ py::tuple plan_grasps(const PyCompletion& completion, const std::string& locatio
       boxes.push_back(std::make_unique<grasp::CollisionMesh>(app::clutter_box(cloud, obstacles.table_z, clutter_margin)));
       obstacles.clutter.push_back(boxes.back().get());
     }
-    const grasp::ArmReach reach;
+    const auto reach_ptr = std::make_shared<const grasp::ArmReach>();
+    const grasp::ArmReach& reach = *reach_ptr;
     const grasp::PlannerOptions options;
+    const grasp::SearchOptions so;
     const grasp::GraspPlanner planner(c->mesh, obstacles, options, arm ? &reach : nullptr);
     RandomStream rng(StreamKey{seed, "plan_grasps", c->digest, location, trial, "grasp"});
     plan = app::plan_on_completion(planner, *c, rng);
-    for (const auto& g : plan.grasps) grasps->push_back(PyGrasp{g, std::nullopt});
+    for (const auto& g : plan.grasps) {
+      PyGrasp p{g, std::nullopt};
+      if (arm) p.arm = reach_ptr, p.delta_psi = so.delta_psi;
+      grasps->push_back(std::move(p));
+    }
     if (arm && search) {
-      const grasp::SearchOptions so;
       if (const auto start = grasp::random_start(plan, reach, so, rng)) {
         const grasp::SearchResult r = grasp::optimize_manipulability(
             planner, c->family, plan.seeds.at(std::size_t(start->grasp.family)), start->grasp, start->solution, so);
@@ -213,8 +247,10 @@ void bind_grasp(py::module_& m) {
 A parallel-jaw grasp in the world frame (docs/CONVENTIONS.md §12). pose: the 4 x 4 TCP pose
 world_T_tcp (z = approach, palm toward fingertips; y = closing; x = y × z). Lengths in metres.
 family: the index of the seed grasp it was swept from (-1: none); phi_rad / alpha_m: its place in
-the family. manipulability: √det(J Jᵀ) of the arm solution where the eq. 4 search ended (only on
-the search's result; None on the planned grasps).
+the family. manipulability, joints_rad, arm_angle_rad, ik_branch: the LWA3's arm configuration of
+the grasp: for the eq. 4 search's result, where the search ended; for a planned grasp, the feasible
+configuration of highest manipulability √det(J Jᵀ) on the search's δψ lattice (computed on first
+access, about 1 ms a grasp); None when planned without the arm.
 )doc")
       .def_property_readonly("pose", [](const PyGrasp& g) { return pose_to_array(g.g.world_T_tcp()); })
       .def_property_readonly("centre", [](const PyGrasp& g) { return vec3_to_array(g.g.centre); })
@@ -228,22 +264,26 @@ the search's result; None on the planned grasps).
       .def_property_readonly("alpha_m", [](const PyGrasp& g) { return g.g.alpha; })
       .def_property_readonly("family", [](const PyGrasp& g) { return g.g.family; })
       .def_property_readonly("manipulability", [](const PyGrasp& g) -> py::object {
-        return g.solution ? py::object(py::float_(g.solution->manipulability)) : py::none();
+        const auto& s = solution_of(g);
+        return s ? py::object(py::float_(s->manipulability)) : py::none();
       })
       .def_property_readonly("manipulability_initial", [](const PyGrasp& g) -> py::object {
         return g.solution ? py::object(py::float_(g.manipulability_initial)) : py::none();
       })
       .def_property_readonly("joints_rad", [](const PyGrasp& g) -> py::object {
-        if (!g.solution) return py::none();
+        const auto& s = solution_of(g);
+        if (!s) return py::none();
         py::array_t<double> q(7);
-        for (int i = 0; i < 7; ++i) q.mutable_data()[i] = g.solution->q[i];
+        for (int i = 0; i < 7; ++i) q.mutable_data()[i] = s->q[i];
         return std::move(q);
-      }, "q1..q7 of the LWA3, rad (the search's result only).")
+      }, "q1..q7 of the LWA3, rad.")
       .def_property_readonly("arm_angle_rad", [](const PyGrasp& g) -> py::object {
-        return g.solution ? py::object(py::float_(g.solution->psi)) : py::none();
+        const auto& s = solution_of(g);
+        return s ? py::object(py::float_(s->psi)) : py::none();
       })
       .def_property_readonly("ik_branch", [](const PyGrasp& g) -> py::object {
-        return g.solution ? py::object(py::int_(g.solution->branch)) : py::none();
+        const auto& s = solution_of(g);
+        return s ? py::object(py::int_(s->branch)) : py::none();
       })
       .def_property_readonly("search_moves", [](const PyGrasp& g) { return g.search_moves; })
       .def("__repr__", [](const PyGrasp& g) {

@@ -265,7 +265,11 @@ def test_plan_grasps_and_execute(can):
     np.testing.assert_allclose(g.pose[:3, 2], g.approach, atol=1e-12)  # z = approach
     np.testing.assert_allclose(g.pose[:3, 1], g.closing, atol=1e-12)   # y = closing
     assert 0 < g.width_m <= g.opening_m <= 0.070
-    assert g.family >= 0 and g.manipulability is None
+    assert g.family >= 0
+    # The IK filter accepted every planned grasp on the search's δψ lattice, so each has an arm
+    # configuration there; its manipulability is the best of them.
+    assert all(p.manipulability > 0 and p.joints_rad.shape == (7,) for p in list(plan)[:5])
+    assert symgrasp.plan_grasps(c, "C3", clutter=f.clutter_views, arm=False, search=False)[0].manipulability is None
     best = plan.best
     assert best is not None and best.manipulability >= best.manipulability_initial > 0
     assert best.joints_rad.shape == (7,)
