@@ -1,7 +1,7 @@
 symgrasp_module(app
   SOURCES context.cpp objects.cpp runner.cpp registry.cpp commands.cpp sim_config.cpp
           experiment_dataset.cpp experiment_simulate.cpp experiment_table1.cpp experiment_accuracy.cpp experiment_table2.cpp experiment_captures.cpp
-          complete.cpp grasp_command.cpp figures.cpp journal.cpp split_tables.cpp judges.cpp
+          complete.cpp grasp_command.cpp figures.cpp journal.cpp split_tables.cpp judges.cpp measures.cpp
   PUBLIC symgrasp::core symgrasp::io symgrasp::results symgrasp::report
   PRIVATE symgrasp::pipeline symgrasp::sim symgrasp::perception symgrasp::eval symgrasp::symmetry symgrasp::superquadric symgrasp::extrusion symgrasp::surface symgrasp::grasp symgrasp::physics TBB::tbb fmt::fmt spdlog::spdlog)
 

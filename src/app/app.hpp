@@ -134,7 +134,6 @@ class ExperimentContext {
   /// Whether figures are rendered (`bench run --report off` skips them and the page).
   bool report() const { return report_; }
   void set_report(bool on) { report_ = on; }
-  void add_paragraph(const std::string& section, const std::string& text);
   /// A table, as the same header and rows the Markdown table is built from.
   void add_table(const std::string& section, const std::string& caption, const std::vector<std::string>& header,
                  const std::vector<std::vector<std::string>>& rows);

@@ -127,11 +127,6 @@ report::Section& ExperimentContext::section(const std::string& heading) {
   return sections_.back();
 }
 
-void ExperimentContext::add_paragraph(const std::string& heading, const std::string& text) {
-  std::lock_guard<std::mutex> lock(page_mutex_);
-  section(heading).paragraphs.push_back(text);
-}
-
 void ExperimentContext::add_table(const std::string& heading, const std::string& caption,
                                   const std::vector<std::string>& header,
                                   const std::vector<std::vector<std::string>>& rows) {

@@ -121,40 +121,97 @@ TrialRecord accuracy_trial(ExperimentContext& ctx, const AccuracySettings& s, co
   }
 }
 
-TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t) {
-  const auto slash = t.variant.find('/');
-  const std::string view = t.variant.substr(0, slash), method = t.variant.substr(slash + 1);
-  TrialRecord r;
-  r.set("view", view);
-  r.set("method", method);
-  // The stream key has no variant: every method of a trial sees the same observation.
-  Observation o;
-  try {
-    o = observe(ctx, s, t, view, s.frames.write && method == s.methods.front());
-  } catch (const std::exception& e) {
-    r.status = "failed";
-    r.reason = e.what();
-    return r;
+/// The `visible-only` reference: the observed points alone, judged against the truth as a completion is.
+TrialRecord visible_only_trial(const AccuracySettings& s, const Observation& o, const std::optional<Plane>& table,
+                               TrialRecord r, RandomStream& eval_rng, const eval::SurfaceMetricsOptions& eo) {
+  pipeline::CompletionSpec spec = s.completion;
+  spec.method = pipeline::Method::kVisibleOnly;
+  const pipeline::Completion c = pipeline::complete(o.view, table, spec);
+  r.set("kind", "none");
+  r.status = pipeline::StatusToString(c.status);
+  r.reason = c.reason;
+  if (c.completed_shape()) set_surface_metrics(r, eval::compare_to_mesh(c.completed.points, o.truth, eval_rng, eo));
+  return r;
+}
+
+/// The columns of the extrusion analysis past the choice: the rotational search's evaluations, start
+/// and explained fractions, the completed points, and the axis errors against the true axis
+/// (angle, deg; offset at mid-height, mm, rotational only).
+void set_axis_columns(TrialRecord& r, const completion::ExtrusionChoice& choice, const Observation& o) {
+  const bool rotational = choice.kind == "rotational";
+  const Line axis = rotational ? choice.rotational.axis
+                               : Line{choice.linear.world_T_profile.translation(), choice.linear.axis};
+  r.set("evaluations", rotational ? choice.rotational.evaluations : 0);
+  if (rotational) r.set("axis_start", choice.rotational.start);
+  if (rotational && !std::isnan(choice.rotational.table_start_explained)) {
+    r.set("explained_ransac_start", choice.rotational.ransac_start_explained);
+    r.set("explained_table_start", choice.rotational.table_start_explained);
   }
-  r.set("points", o.view.cloud.size());
-  eval::SurfaceMetricsOptions eo;
-  eo.ground_truth_samples = s.eval_samples;
-  RandomStream eval_rng = ctx.stream(t, "eval");
-  const std::optional<Plane> table = s.table_prior ? std::optional<Plane>(o.view.table) : std::nullopt;
-  if (method == "visible-only") {
-    pipeline::CompletionSpec spec = s.completion;
-    spec.method = pipeline::Method::kVisibleOnly;
-    const pipeline::Completion c = pipeline::complete(o.view, table, spec);
-    r.set("kind", "none");
-    r.status = pipeline::StatusToString(c.status);
-    r.reason = c.reason;
-    if (c.completed_shape()) set_surface_metrics(r, eval::compare_to_mesh(c.completed.points, o.truth, eval_rng, eo));
-    return r;
+  r.set("completed_points", choice.completed.size());
+  if (o.true_axis) {
+    const double cos_angle = std::min(1.0, std::abs(axis.direction.normalized().dot(o.true_axis->direction)));
+    r.set("axis_angle_deg", std::acos(cos_angle) * 180 / kPi);
+    const Vec3 mid = o.true_axis->point + o.mid_height * o.true_axis->direction;
+    if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
   }
+}
+
+/// The paper's Fig. 4: the (r, h) density grid about the axis at evaluations 1, 10 and 50 of the
+/// rotational search's trace.
+void add_density_figures(ExperimentContext& ctx, const TrialSpec& t, const std::string& view, const Observation& o,
+                         const completion::ExtrusionChoice& choice, const pipeline::CompletionSpec& spec) {
+  const auto& trace = choice.rotational.trace;
+  const completion::EnergyGrid grid =
+      completion::make_energy_grid(o.view.cloud.points, choice.rotational.initial_axis, spec.rotational.grid_cells);
+  for (std::size_t it : {std::size_t(1), std::size_t(10), std::size_t(50)}) {
+    const Line& axis_at = trace[std::min(it, trace.size()) - 1];
+    const std::string file =
+        fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.file_stem(), view, t.location, it);
+    io::write_density_png(completion::rotational_density(o.view.cloud.points, axis_at, grid), ctx.out_dir() / "figures" / file);
+    ctx.add_figure_file("Fig. 4: density grids", file,
+                        fmt::format("{}, {} view: the (r, h) density grid at evaluation {}", ctx.objects[t.object].spec.name,
+                                    view, it));
+  }
+}
+
+/// Like the paper's Fig. 5: the completed mesh (or, without one, the completed points) over the
+/// truth, with what was seen.
+void add_completion_figure(ExperimentContext& ctx, const TrialSpec& t, const std::string& view, const Observation& o,
+                           const completion::ExtrusionChoice& choice, const std::optional<Mesh>& completed_mesh) {
+  SceneFigure f;
+  const Box3 box = bounding_box(o.truth.vertices);
+  f.focus = box.center();
+  f.radius = 0.5 * box.extents().maxCoeff() + 0.03;
+  f.width = 800;
+  f.height = 600;
+  f.direction = Vec3(0.3, 1.0, 0.7);
+  f.table = view == "kinect";
+  f.meshes.emplace_back(o.truth, colours::truth);
+  if (completed_mesh) f.meshes.emplace_back(*completed_mesh, colours::completion);
+  else f.points.emplace_back(choice.completed.points, colours::completion);
+  f.points.emplace_back(o.view.cloud.points, colours::observed);
+  ctx.add_figure("Figures", render_scene(f),
+                 fmt::format("accuracy_{}_{}_{}.png", ctx.objects[t.object].spec.file_stem(), view, t.location),
+                 fmt::format("{}, {} view{}: {} completion (orange) over the truth (green), observed points (blue)",
+                             ctx.objects[t.object].spec.name, view, view == "kinect" ? " at " + t.location : "",
+                             choice.kind));
+}
+
+/// The extrusion settings `method` names (an ablation variant, or the one `extrusion`).
+const ExtrusionVariant& find_variant(const AccuracySettings& s, const std::string& method) {
   const ExtrusionVariant* variant = nullptr;
   for (const auto& v : s.variants)
     if (v.name == method) variant = &v;
   if (!variant) throw std::logic_error("accuracy: unknown method " + method);
+  return *variant;
+}
+
+/// One extrusion row: the completion of the observation, its analysis and axis columns, surface
+/// metrics of the completed points and of the mesh, and the figures of the first trial.
+TrialRecord extrusion_trial(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t, const std::string& view,
+                            const std::string& method, const Observation& o, const std::optional<Plane>& table,
+                            TrialRecord r, RandomStream& eval_rng, const eval::SurfaceMetricsOptions& eo) {
+  const ExtrusionVariant* variant = &find_variant(s, method);
   // The paper's Fig. 4 for the first trial of each object and view: record the axis per evaluation.
   const bool figure = s.density_figures && t.trial == 0 && variant == &s.variants.front();
   pipeline::CompletionSpec spec = variant->spec;
@@ -176,36 +233,8 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
   r.set("rotational_score", choice.rotational_score);
   r.set("linear_score", choice.linear_score);
   if (choice.kind == "none") return r;
-  if (figure && choice.rotational.found && !choice.rotational.trace.empty()) {
-    const auto& trace = choice.rotational.trace;
-    const completion::EnergyGrid grid =
-        completion::make_energy_grid(o.view.cloud.points, choice.rotational.initial_axis, spec.rotational.grid_cells);
-    for (std::size_t it : {std::size_t(1), std::size_t(10), std::size_t(50)}) {
-      const Line& axis_at = trace[std::min(it, trace.size()) - 1];
-      const std::string file =
-          fmt::format("{}_{}_{}_t0_density_it{}.png", ctx.objects[t.object].spec.file_stem(), view, t.location, it);
-      io::write_density_png(completion::rotational_density(o.view.cloud.points, axis_at, grid), ctx.out_dir() / "figures" / file);
-      ctx.add_figure_file("Fig. 4: density grids", file,
-                          fmt::format("{}, {} view: the (r, h) density grid at evaluation {}", ctx.objects[t.object].spec.name,
-                                      view, it));
-    }
-  }
-  const bool rotational = choice.kind == "rotational";
-  const Line axis = rotational ? choice.rotational.axis
-                               : Line{choice.linear.world_T_profile.translation(), choice.linear.axis};
-  r.set("evaluations", rotational ? choice.rotational.evaluations : 0);
-  if (rotational) r.set("axis_start", choice.rotational.start);
-  if (rotational && !std::isnan(choice.rotational.table_start_explained)) {
-    r.set("explained_ransac_start", choice.rotational.ransac_start_explained);
-    r.set("explained_table_start", choice.rotational.table_start_explained);
-  }
-  r.set("completed_points", choice.completed.size());
-  if (o.true_axis) {
-    const double cos_angle = std::min(1.0, std::abs(axis.direction.normalized().dot(o.true_axis->direction)));
-    r.set("axis_angle_deg", std::acos(cos_angle) * 180 / kPi);
-    const Vec3 mid = o.true_axis->point + o.mid_height * o.true_axis->direction;
-    if (rotational) r.set("axis_offset_mm", axis.distance(mid) * 1e3);
-  }
+  if (figure && choice.rotational.found && !choice.rotational.trace.empty()) add_density_figures(ctx, t, view, o, choice, spec);
+  set_axis_columns(r, choice, o);
   if (!c.completed_shape()) {  // the profile could not be meshed
     r.set("mesh_error", c.reason);
     return r;
@@ -222,29 +251,39 @@ TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& 
     r.set("mesh_accuracy_mm", mm.accuracy.mean * 1e3);
     r.set("mesh_completeness_mm", mm.completeness.mean * 1e3);
   }
-  if (t.trial == 0 && variant == &s.variants.front() && ctx.report()) {  // like the paper's Fig. 5: the completed mesh, with what was seen
-    SceneFigure f;
-    const Box3 box = bounding_box(o.truth.vertices);
-    f.focus = box.center();
-    f.radius = 0.5 * box.extents().maxCoeff() + 0.03;
-    f.width = 800;
-    f.height = 600;
-    f.direction = Vec3(0.3, 1.0, 0.7);
-    f.table = view == "kinect";
-    f.meshes.emplace_back(o.truth, colours::truth);
-    if (completed_mesh) f.meshes.emplace_back(*completed_mesh, colours::completion);
-    else f.points.emplace_back(choice.completed.points, colours::completion);
-    f.points.emplace_back(o.view.cloud.points, colours::observed);
-    ctx.add_figure("Figures", render_scene(f),
-                   fmt::format("accuracy_{}_{}_{}.png", ctx.objects[t.object].spec.file_stem(), view, t.location),
-                   fmt::format("{}, {} view{}: {} completion (orange) over the truth (green), observed points (blue)",
-                               ctx.objects[t.object].spec.name, view, view == "kinect" ? " at " + t.location : "",
-                               choice.kind));
-  }
+  if (t.trial == 0 && variant == &s.variants.front() && ctx.report()) add_completion_figure(ctx, t, view, o, choice, completed_mesh);
   return r;
 }
 
-std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
+/// One row of the trial's `view/method`: the observation, then the method on it.
+TrialRecord accuracy_trial_body(ExperimentContext& ctx, const AccuracySettings& s, const TrialSpec& t) {
+  const auto slash = t.variant.find('/');
+  const std::string view = t.variant.substr(0, slash), method = t.variant.substr(slash + 1);
+  TrialRecord r;
+  r.set("view", view);
+  r.set("method", method);
+  // The stream key has no variant: every method of a trial sees the same observation.
+  Observation o;
+  try {
+    o = observe(ctx, s, t, view, s.frames.write && method == s.methods.front());
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.reason = e.what();
+    return r;
+  }
+  r.set("points", o.view.cloud.size());
+  eval::SurfaceMetricsOptions eo;
+  eo.ground_truth_samples = s.eval_samples;
+  RandomStream eval_rng = ctx.stream(t, "eval");
+  const std::optional<Plane> table = s.table_prior ? std::optional<Plane>(o.view.table) : std::nullopt;
+  if (method == "visible-only") return visible_only_trial(s, o, table, r, eval_rng, eo);
+  return extrusion_trial(ctx, s, t, view, method, o, table, r, eval_rng, eo);
+}
+
+/// The rows of the accuracy table: per view, object (then "all") and method, the row counts, the
+/// means over all completed rows, the axis errors (medians) and surface metrics (means) over the ok
+/// rows, the median times, and the paper's claim beside the overall rows.
+std::vector<std::vector<std::string>> accuracy_rows(const ExperimentContext& ctx, const AccuracySettings& s) {
   using results::format_number;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> groups;
@@ -277,7 +316,12 @@ std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
                         format_number(mean("fscore_5mm"), 3), format_number(median("analysis_ms"), 1),
                         format_number(median("mesh_ms"), 1), group == "all" && method != "visible-only" ? "2 mm, 200 ms" : ""});
       }
-  std::string md = fmt::format(
+  return rows;
+}
+
+/// The heading and the paragraph stating the paper's claim and what each column is over.
+std::string accuracy_intro(const ExperimentContext& ctx, const AccuracySettings& s) {
+  return fmt::format(
       "# Accuracy of rotational extrusions ({})\n\n"
       "The paper (§V-A): 30 % partial clouds of rotational meshes with Kinect-like holes and noise; \"an error "
       "(distance of points to mesh) of 2mm\" (our accuracy: completed points → true mesh) and \"on average 200ms\" "
@@ -286,61 +330,123 @@ std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
       "with status ok; seed {}, "
       "{} mesh.\n\n",
       ctx.name(), ctx.seed(), s.variants.size() == 1 ? pipeline::ExtrusionMeshToString(s.variants[0].spec.extrusion_mesh) : "per-variant");
-  {
-    const std::vector<std::string> header{"object", "view", "method", "ok/suspect/failed", "accuracy all (mm)",
-                                 "completeness all (mm)", "axis (deg)", "axis (mm)", "accuracy (mm)",
-                                 "completeness (mm)", "Chamfer-L1 (mm)", "F@5mm", "analysis (ms)", "mesh (ms)",
-                                 "paper"};
-    md += results::markdown_table(header, rows);
-    ctx.add_table("Accuracy", "Per object and overall (accuracy.md).", header, rows);
+}
+
+/// Per object, the `metric` of the ok rows of `view` and `method` that have it.
+std::vector<std::vector<double>> ok_values_per_object(const ExperimentContext& ctx, const std::string& view,
+                                                      const std::string& method, const char* metric) {
+  std::vector<std::vector<double>> per_object;
+  for (const auto& o : ctx.objects) {
+    std::vector<double> v;
+    for (const auto& r : ctx.records)
+      if (r.status == "ok" && r.text("view") == view && r.text("method") == method &&
+          r.text("object") == o.spec.full_name() && !std::isnan(r.number(metric)))
+        v.push_back(r.number(metric));
+    per_object.push_back(v);
   }
-  if (ctx.report()) {
-    // Completeness per object and view, completion against the observed points alone.
-    for (const auto& view : s.views) {
-      report::BoxPlot plot;
-      plot.title = "Completeness (" + view + " views): true surface -> completion";
-      plot.y_label = "distance (mm)";
-      for (const auto& o : ctx.objects) plot.groups.push_back(o.spec.name);
-      for (const auto& method : s.methods) {
-        plot.series.push_back(method);
-        std::vector<std::vector<double>> per_object;
-        for (const auto& o : ctx.objects) {
-          std::vector<double> v;
-          for (const auto& r : ctx.records)
-            if (r.status == "ok" && r.text("view") == view && r.text("method") == method &&
-                r.text("object") == o.spec.full_name() && !std::isnan(r.number("completeness_mm")))
-              v.push_back(r.number("completeness_mm"));
-          per_object.push_back(v);
-        }
-        plot.values.push_back(per_object);
-      }
-      plot.width = 1400;
-      ctx.add_figure("Accuracy", report::box_plot(plot), "accuracy_completeness_" + view + ".png",
-                     "Completeness per object (" + view + " views), each method; boxes: quartiles, whiskers: 5th-95th "
-                     "percentiles.");
-      report::BoxPlot acc = plot;
-      acc.title = "Accuracy (" + view + " views): completed points -> true mesh (the paper's metric)";
-      acc.values.clear();
-      for (const auto& method : s.methods) {
-        std::vector<std::vector<double>> per_object;
-        for (const auto& o : ctx.objects) {
-          std::vector<double> v;
-          for (const auto& r : ctx.records)
-            if (r.status == "ok" && r.text("view") == view && r.text("method") == method &&
-                r.text("object") == o.spec.full_name() && !std::isnan(r.number("accuracy_mm")))
-              v.push_back(r.number("accuracy_mm"));
-          per_object.push_back(v);
-        }
-        acc.values.push_back(per_object);
-      }
-      acc.references = {{2.0, "paper: 2 mm"}};
-      ctx.add_figure("Accuracy", report::box_plot(acc), "accuracy_accuracy_" + view + ".png",
-                     "Accuracy per object (" + view + " views) with the paper's 2 mm.");
-    }
+  return per_object;
+}
+
+/// The page's box plots of one view: completeness, then accuracy with the paper's 2 mm, per object
+/// and method (the completion against the observed points alone).
+void add_box_plots(ExperimentContext& ctx, const AccuracySettings& s, const std::string& view) {
+  report::BoxPlot plot;
+  plot.title = "Completeness (" + view + " views): true surface -> completion";
+  plot.y_label = "distance (mm)";
+  for (const auto& o : ctx.objects) plot.groups.push_back(o.spec.name);
+  for (const auto& method : s.methods) {
+    plot.series.push_back(method);
+    plot.values.push_back(ok_values_per_object(ctx, view, method, "completeness_mm"));
   }
+  plot.width = 1400;
+  ctx.add_figure("Accuracy", report::box_plot(plot), "accuracy_completeness_" + view + ".png",
+                 "Completeness per object (" + view + " views), each method; boxes: quartiles, whiskers: 5th-95th "
+                 "percentiles.");
+  report::BoxPlot acc = plot;
+  acc.title = "Accuracy (" + view + " views): completed points -> true mesh (the paper's metric)";
+  acc.values.clear();
+  for (const auto& method : s.methods) acc.values.push_back(ok_values_per_object(ctx, view, method, "accuracy_mm"));
+  acc.references = {{2.0, "paper: 2 mm"}};
+  ctx.add_figure("Accuracy", report::box_plot(acc), "accuracy_accuracy_" + view + ".png",
+                 "Accuracy per object (" + view + " views) with the paper's 2 mm.");
+}
+
+/// accuracy.md, and the same table and the box plots on the page.
+std::string markdown(ExperimentContext& ctx, const AccuracySettings& s) {
+  const std::vector<std::vector<std::string>> rows = accuracy_rows(ctx, s);
+  std::string md = accuracy_intro(ctx, s);
+  const std::vector<std::string> header{"object", "view", "method", "ok/suspect/failed", "accuracy all (mm)",
+                                        "completeness all (mm)", "axis (deg)", "axis (mm)", "accuracy (mm)",
+                                        "completeness (mm)", "Chamfer-L1 (mm)", "F@5mm", "analysis (ms)", "mesh (ms)",
+                                        "paper"};
+  md += results::markdown_table(header, rows);
+  ctx.add_table("Accuracy", "Per object and overall (accuracy.md).", header, rows);
+  if (ctx.report())
+    for (const auto& view : s.views) add_box_plots(ctx, s, view);
   return md;
 }
 
+/// The list `accuracy.ablation`: named variants of the extrusion settings from `base`, each reported
+/// as its own method; none given: `base` alone.
+std::vector<ExtrusionVariant> read_ablation(const io::ConfigSection& a, const ExtrusionVariant& base) {
+  std::vector<ExtrusionVariant> variants;
+  for (const auto& item : a.list("ablation", "named variants of the extrusion pipeline: {name, energy, grid_cells, "
+                                 "max_evaluations, table_start, mesh}; each replaces the method `extrusion`")) {
+    if (item.scalar()) item.fail("", "expected a mapping {name, energy, grid_cells, max_evaluations, table_start, mesh}");
+    ExtrusionVariant v = base;
+    v.name = item.required_string("name", "the variant's name in the tables");
+    if (v.name == "visible-only") item.fail("name", "'visible-only' is the name of the reference method");
+    for (const auto& other : variants)
+      if (other.name == v.name) item.fail("name", "'" + v.name + "' appears twice");
+    completion::RotationalOptions& ro = v.spec.rotational;
+    ro.energy = item.string("energy", ro.energy, "grid or kde", {"grid", "kde"});
+    ro.grid_cells = int(item.integer("grid_cells", ro.grid_cells, "cells a side of the density grid", 2, 1000));
+    ro.hill_climbing.max_evaluations = int(item.integer("max_evaluations", ro.hill_climbing.max_evaluations,
+        "hill-climbing evaluations (0: the RANSAC axis alone)", 0, 10000000));
+    ro.table_start = item.boolean("table_start", ro.table_start,
+        "also refine from the table normal (false with max_evaluations 0: the RANSAC axis alone)");
+    const std::string mesh = item.string("mesh", pipeline::ExtrusionMeshToString(v.spec.extrusion_mesh),
+                                         "lathe, poisson or none", {"lathe", "poisson", "none"});
+    pipeline::StringToExtrusionMesh(mesh, &v.spec.extrusion_mesh);
+    variants.push_back(v);
+  }
+  if (variants.empty()) variants.push_back(base);
+  return variants;
+}
+
+/// The run's summaries per view and method: surface metric means (ok rows, then all completed rows),
+/// the suspect count, the median axis errors and the median times.
+void summarize_accuracy(ExperimentContext& ctx, const AccuracySettings& s) {
+  for (const auto& view : s.views)
+    for (const auto& method : s.methods) {
+      std::vector<TrialRecord> subset;
+      for (const auto& r : ctx.records)
+        if (r.text("view") == view && r.text("method") == method) subset.push_back(r);
+      const std::string group = view + "/" + method;
+      for (const char* metric : {"accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_2mm", "fscore_5mm"}) {
+        auto e = results::summarize(subset, group, metric, "mean");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+      for (const char* metric : {"accuracy_mm", "completeness_mm"}) {
+        auto e = results::summarize(subset, group + "-completed", metric, "mean", results::SummaryRows::kCompleted);
+        if (e.count) ctx.summaries.push_back(e);
+      }
+      std::size_t suspect = 0;
+      for (const auto& r : subset) suspect += r.status == "suspect";
+      ctx.summaries.push_back({group, "suspect_trials", "value", double(suspect), subset.size()});
+      for (const char* metric : {"axis_angle_deg", "axis_offset_mm"}) {
+        auto e = results::summarize(subset, group, metric, "median");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+      for (const char* metric : {"analysis_ms", "mesh_ms"}) {
+        auto e = results::summarize(subset, group, metric, "median");
+        if (e.count) ctx.summaries.push_back(e);
+      }
+    }
+}
+
+/// Reads every key of the accuracy experiment (sensor, cut, perception, accuracy with its ablation,
+/// completion) and returns the work: the trials, the summaries, accuracy.csv and accuracy.md.
 std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection& config) {
   AccuracySettings s;
   s.camera = read_camera(config);
@@ -361,30 +467,8 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
   s.eval_samples = std::size_t(a.integer("eval_samples", 20000, "ground-truth surface samples for the metrics", 100, 10000000));
   s.completion = pipeline::read_completion_spec(config);
   s.frames = read_frame_outputs(config);
-  // Ablation: named variants of the extrusion settings, each reported as its own method.
-  const ExtrusionVariant base{"extrusion", s.completion};
-  for (const auto& item : a.list("ablation", "named variants of the extrusion pipeline: {name, energy, grid_cells, "
-                                 "max_evaluations, table_start, mesh}; each replaces the method `extrusion`")) {
-    if (item.scalar()) item.fail("", "expected a mapping {name, energy, grid_cells, max_evaluations, table_start, mesh}");
-    ExtrusionVariant v = base;
-    v.name = item.required_string("name", "the variant's name in the tables");
-    if (v.name == "visible-only") item.fail("name", "'visible-only' is the name of the reference method");
-    for (const auto& other : s.variants)
-      if (other.name == v.name) item.fail("name", "'" + v.name + "' appears twice");
-    completion::RotationalOptions& ro = v.spec.rotational;
-    ro.energy = item.string("energy", ro.energy, "grid or kde", {"grid", "kde"});
-    ro.grid_cells = int(item.integer("grid_cells", ro.grid_cells, "cells a side of the density grid", 2, 1000));
-    ro.hill_climbing.max_evaluations = int(item.integer("max_evaluations", ro.hill_climbing.max_evaluations,
-        "hill-climbing evaluations (0: the RANSAC axis alone)", 0, 10000000));
-    ro.table_start = item.boolean("table_start", ro.table_start,
-        "also refine from the table normal (false with max_evaluations 0: the RANSAC axis alone)");
-    const std::string mesh = item.string("mesh", pipeline::ExtrusionMeshToString(v.spec.extrusion_mesh),
-                                         "lathe, poisson or none", {"lathe", "poisson", "none"});
-    pipeline::StringToExtrusionMesh(mesh, &v.spec.extrusion_mesh);
-    s.variants.push_back(v);
-  }
-  if (s.variants.empty()) s.variants.push_back(base);
-  std::vector<std::string> methods;
+  s.variants = read_ablation(a, ExtrusionVariant{"extrusion", s.completion});
+  std::vector<std::string> methods;  // `extrusion` stands for every variant
   for (const auto& m : s.methods) {
     if (m != "extrusion") { methods.push_back(m); continue; }
     for (const auto& v : s.variants) methods.push_back(v.name);
@@ -401,32 +485,7 @@ std::function<void(ExperimentContext&)> prepare_accuracy(const io::ConfigSection
       trials.push_back(t);
     }
     ctx.run_trials(trials, [&](const TrialSpec& t) { return accuracy_trial(ctx, s, t); });
-    for (const auto& view : s.views)
-      for (const auto& method : s.methods) {
-        std::vector<TrialRecord> subset;
-        for (const auto& r : ctx.records)
-          if (r.text("view") == view && r.text("method") == method) subset.push_back(r);
-        const std::string group = view + "/" + method;
-        for (const char* metric : {"accuracy_mm", "completeness_mm", "chamfer_l1_mm", "fscore_2mm", "fscore_5mm"}) {
-          auto e = results::summarize(subset, group, metric, "mean");
-          if (e.count) ctx.summaries.push_back(e);
-        }
-        for (const char* metric : {"accuracy_mm", "completeness_mm"}) {
-          auto e = results::summarize(subset, group + "-completed", metric, "mean", results::SummaryRows::kCompleted);
-          if (e.count) ctx.summaries.push_back(e);
-        }
-        std::size_t suspect = 0;
-        for (const auto& r : subset) suspect += r.status == "suspect";
-        ctx.summaries.push_back({group, "suspect_trials", "value", double(suspect), subset.size()});
-        for (const char* metric : {"axis_angle_deg", "axis_offset_mm"}) {
-          auto e = results::summarize(subset, group, metric, "median");
-          if (e.count) ctx.summaries.push_back(e);
-        }
-        for (const char* metric : {"analysis_ms", "mesh_ms"}) {
-          auto e = results::summarize(subset, group, metric, "median");
-          if (e.count) ctx.summaries.push_back(e);
-        }
-      }
+    summarize_accuracy(ctx, s);
     SplitTables split;
     split.variant_of = [](const TrialRecord& r) { return r.text("view") + "/" + r.text("method"); };
     split.variants = variants;

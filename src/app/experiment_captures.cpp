@@ -16,6 +16,7 @@
 
 #include "app/experiments.hpp"
 #include "app/figures.hpp"
+#include "app/measures.hpp"
 #include "app/sim_config.hpp"
 #include "app/split_tables.hpp"
 #include "eval/eval.hpp"
@@ -165,15 +166,10 @@ void add_view_figure(ExperimentContext& ctx, const CapturesSettings& s, const Ca
                              v.object, v.index, method, pipeline::StatusToString(c.status)));
 }
 
-// ---------------------------------------------------------------------------------------------
-// Measures of a completion a user can take without the truth.
-
-TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v, const std::string& method) {
-  TrialRecord r;
-  r.set("view", v.index);
-  r.set("method", method);
-  Cloud cloud;
-  std::optional<Plane> table;
+/// The view's cloud (in metres) and its table: the plane file turned toward the sensor, else with
+/// `captures.table: lowest-point` the plane through the lowest point. False, with `r` a failed row,
+/// when either cannot be read or the view has no table.
+bool read_view(const CapturesSettings& s, const CaptureView& v, TrialRecord& r, Cloud& cloud, std::optional<Plane>& table) {
   try {
     io::CloudUnits units;
     units.metres_per_unit = s.metres_per_unit;
@@ -181,28 +177,81 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
     if (!v.plane.empty()) {
       Eigen::Vector4d abcd = read_plane(v.plane);
       abcd[3] *= s.metres_per_unit;
-      // The stored sign is arbitrary (real capture sets store it facing away): turned toward the sensor.
-      const bool flip = abcd.head<3>().dot(s.viewpoint) + abcd[3] < 0;
-      if (flip) abcd = -abcd;
+      const bool flip = turn_toward_viewpoint(abcd, s.viewpoint);
       table = pipeline::checked_table(abcd, s.viewpoint, v.plane.string());
       r.set("table", "file");
       r.set("table_flipped", flip);
     } else if (s.table_mode == "lowest-point") {
-      const Vec3 up = s.up.normalized();
-      double lowest = std::numeric_limits<double>::infinity();
-      for (const Vec3& p : cloud.points) lowest = std::min(lowest, up.dot(p));
-      table = Plane{up, -lowest};
+      table = lowest_point_table(cloud.points, s.up);
       r.set("table", "lowest-point");
     } else {
       r.status = "failed";
       r.reason = "no table plane (" + fmt::format("{}_{}.txt", v.object, v.index) + " is missing; captures.table: lowest-point guesses one)";
-      return r;
+      return false;
     }
   } catch (const std::exception& e) {
     r.status = "failed";
     r.reason = e.what();
-    return r;
+    return false;
   }
+  return true;
+}
+
+/// Measures of a completion a user can take without the truth: its footprint size (and the errors
+/// against sizes.yaml), what lies below the table, the free-space verdict, the heights, and the
+/// observed points' mean distance to the completion's mesh.
+void set_truth_free_columns(TrialRecord& r, const CapturesSettings& s, const CaptureView& v, const Cloud& cloud,
+                            const Plane& table, const pipeline::Completion& c) {
+  const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
+  const Vec3 size = pipeline::footprint_size(shape, table);
+  r.set("size_1_mm", size[0] * 1e3);
+  r.set("size_2_mm", size[1] * 1e3);
+  r.set("size_3_mm", size[2] * 1e3);
+  if (const auto it = s.sizes.find(v.object); it != s.sizes.end()) {
+    const SizeErrors e = size_errors(size, it->second);
+    r.set("size_error_max", e.max);
+    r.set("size_error_mean", e.mean);
+  }
+  r.set("below_table_mm", c.below_table * 1e3);
+  r.set("free_space", c.free_space);
+  const Heights h = heights_above_table(cloud.points, shape, table);
+  r.set("observed_height_mm", h.observed * 1e3);  // from the table: includes what a segmenter cut away
+  r.set("completed_height_mm", h.completed * 1e3);
+  if (h.observed > 0) r.set("height_ratio", h.completed / h.observed);
+  if (!c.mesh.empty()) {
+    const eval::MeshDistance d(c.mesh);
+    double sum = 0;
+    for (const double x : d.distances(cloud.points)) sum += x;
+    r.set("fit_to_observed_mm", sum / double(cloud.size()) * 1e3);
+  }
+}
+
+/// Accuracy and completeness against truth.yaml: the view's own truth (NAME_K, as simulate writes
+/// it) or the object's (NAME); nothing where neither is known.
+void set_truth_columns(TrialRecord& r, const ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v,
+                       const pipeline::Completion& c) {
+  auto it = s.truth.find(fmt::format("{}_{}", v.object, v.index));
+  if (it == s.truth.end()) it = s.truth.find(v.object);
+  if (it == s.truth.end()) return;
+  RandomStream rng(StreamKey{ctx.seed(), "captures", v.object, "-", v.index, "eval"});
+  eval::SurfaceMetricsOptions eo;
+  eo.ground_truth_samples = s.eval_samples;
+  const eval::SurfaceMetrics m = c.mesh.empty() ? eval::compare_to_mesh(c.completed.points, it->second.mesh, rng, eo)
+                                                : eval::compare_meshes(c.mesh, it->second.mesh, rng, eo);
+  r.set("accuracy_mm", m.accuracy.mean * 1e3);
+  r.set("completeness_mm", m.completeness.mean * 1e3);
+  r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
+  r.set("fscore_5mm", m.fscore_at(0.005));
+}
+
+/// One view completed by one method as `bench complete` completes it, and measured.
+TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, const CaptureView& v, const std::string& method) {
+  TrialRecord r;
+  r.set("view", v.index);
+  r.set("method", method);
+  Cloud cloud;
+  std::optional<Plane> table;
+  if (!read_view(s, v, r, cloud, table)) return r;
   const View view = pipeline::observe_cloud(cloud, s.viewpoint, table, table->normal, s.normal_neighbours);
   pipeline::CompletionSpec spec = s.completion;
   pipeline::StringToMethod(method, &spec.method);
@@ -215,50 +264,8 @@ TrialRecord capture_trial(ExperimentContext& ctx, const CapturesSettings& s, con
   r.reason = c.reason;
   if (ctx.report()) add_view_figure(ctx, s, v, method, cloud, *table, c);
   if (!c.completed_shape() || method == "visible-only") return r;
-  const std::vector<Vec3>& shape = c.mesh.vertices.empty() ? c.completed.points : c.mesh.vertices;
-  const Vec3 size = pipeline::footprint_size(shape, *table);
-  r.set("size_1_mm", size[0] * 1e3);
-  r.set("size_2_mm", size[1] * 1e3);
-  r.set("size_3_mm", size[2] * 1e3);
-  if (const auto it = s.sizes.find(v.object); it != s.sizes.end()) {
-    double worst = 0, sum = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double e = std::abs(size[k] / it->second[k] - 1.0);
-      worst = std::max(worst, e);
-      sum += e;
-    }
-    r.set("size_error_max", worst);
-    r.set("size_error_mean", sum / 3.0);
-  }
-  r.set("below_table_mm", c.below_table * 1e3);
-  r.set("free_space", c.free_space);
-  double observed = 0, completed_top = -std::numeric_limits<double>::infinity(), completed_bottom = -completed_top;
-  for (const Vec3& p : cloud.points) observed = std::max(observed, table->signed_distance(p));
-  for (const Vec3& p : shape) completed_top = std::max(completed_top, table->signed_distance(p)),
-                              completed_bottom = std::min(completed_bottom, table->signed_distance(p));
-  r.set("observed_height_mm", observed * 1e3);  // from the table: includes what a segmenter cut away
-  r.set("completed_height_mm", (completed_top - completed_bottom) * 1e3);
-  if (observed > 0) r.set("height_ratio", (completed_top - completed_bottom) / observed);
-  if (!c.mesh.empty()) {
-    const eval::MeshDistance d(c.mesh);
-    double sum = 0;
-    for (const double x : d.distances(cloud.points)) sum += x;
-    r.set("fit_to_observed_mm", sum / double(cloud.size()) * 1e3);
-  }
-  // A view's own truth (NAME_K, as simulate writes it) or the object's (NAME).
-  auto it = s.truth.find(fmt::format("{}_{}", v.object, v.index));
-  if (it == s.truth.end()) it = s.truth.find(v.object);
-  if (it != s.truth.end()) {
-    RandomStream rng(StreamKey{ctx.seed(), "captures", v.object, "-", v.index, "eval"});
-    eval::SurfaceMetricsOptions eo;
-    eo.ground_truth_samples = s.eval_samples;
-    const eval::SurfaceMetrics m = c.mesh.empty() ? eval::compare_to_mesh(c.completed.points, it->second.mesh, rng, eo)
-                                                  : eval::compare_meshes(c.mesh, it->second.mesh, rng, eo);
-    r.set("accuracy_mm", m.accuracy.mean * 1e3);
-    r.set("completeness_mm", m.completeness.mean * 1e3);
-    r.set("chamfer_l1_mm", m.chamfer_l1 * 1e3);
-    r.set("fscore_5mm", m.fscore_at(0.005));
-  }
+  set_truth_free_columns(r, s, v, cloud, *table, c);
+  set_truth_columns(r, ctx, s, v, c);
   return r;
 }
 

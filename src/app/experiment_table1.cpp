@@ -191,74 +191,99 @@ TrialRecord table1_trial(ExperimentContext& ctx, const Table1Settings& s, const 
   return r;
 }
 
-std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
+/// The paper's five placements, Table I's time columns.
+const std::vector<std::string>& placements() {
+  static const std::vector<std::string> p{"P1", "P2", "P3", "P4", "P5"};
+  return p;
+}
+
+/// One object's row for one input: the mean fit time per placement (seconds, over every completed
+/// row: ok and suspect, as the paper timed every fit) and their average, the paper's printed
+/// average (¹ marks the apple's, which `apple_footnote` explains), the row counts, and accuracy and
+/// completeness over all completed rows and over the ok rows. `avg` receives our average, s.
+std::vector<std::string> input_row(const ExperimentContext& ctx, const std::string& name, const std::string& paper,
+                                   const std::string& input, double& avg, bool& apple_footnote) {
   using results::format_number;
-  const std::vector<std::string> placements{"P1", "P2", "P3", "P4", "P5"};
+  const auto paper_row = paper_table1().find(paper);
+  std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), input};
+  double sum = 0;
+  int n = 0;
+  std::vector<TrialRecord> rows_of_input;
+  for (const auto& r : ctx.records)
+    if (r.text("object") == name && r.text("input") == input) rows_of_input.push_back(r);
+  for (const auto& p : placements()) {
+    std::vector<TrialRecord> at;
+    for (const auto& r : rows_of_input)
+      if (r.text("location") == p) at.push_back(r);
+    const double ms = results::summarize(at, "", "fit_ms", "mean", results::SummaryRows::kCompleted).value;
+    row.push_back(format_number(ms / 1000.0, 3));
+    if (!std::isnan(ms)) sum += ms, ++n;
+  }
+  avg = n ? sum / n / 1000.0 : std::nan("");
+  row.push_back(format_number(avg, 3));
+  if (paper_row != paper_table1().end()) {
+    const PaperRow& pr = paper_row->second;
+    const double printed = input == "symmetry" ? pr.symmetry_avg : pr.plain_avg;
+    std::string cell = format_number(printed, 3);
+    if (paper == "apple" && input == "symmetry") cell += "¹", apple_footnote = true;
+    row.push_back(cell);
+  } else {
+    row.push_back("–");
+  }
+  int ok = 0, suspect = 0, failed = 0;
+  for (const auto& r : rows_of_input) ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
+  row.push_back(fmt::format("{}/{}/{}", ok, suspect, failed));
+  auto mean = [&](const char* metric, results::SummaryRows which) {
+    return format_number(results::summarize(rows_of_input, "", metric, "mean", which).value, 2);
+  };
+  row.push_back(mean("accuracy_mm", results::SummaryRows::kCompleted));
+  row.push_back(mean("completeness_mm", results::SummaryRows::kCompleted));
+  row.push_back(mean("accuracy_mm", results::SummaryRows::kOk));
+  row.push_back(mean("completeness_mm", results::SummaryRows::kOk));
+  return row;
+}
+
+/// The row "ratio sym/plain" of an object: our time ratio, and the paper's from its five values.
+std::vector<std::string> ratio_row(const std::string& name, const std::string& paper,
+                                   const std::map<std::string, double>& avg_s) {
+  using results::format_number;
+  const auto paper_row = paper_table1().find(paper);
+  std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), "ratio sym/plain"};
+  for (std::size_t k = 0; k < placements().size(); ++k) row.push_back("");
+  row.push_back(format_number(avg_s.at("symmetry") / avg_s.at("plain"), 2));
+  if (paper_row != paper_table1().end()) {
+    double ps = 0, pp = 0;
+    for (int k = 0; k < 5; ++k) ps += paper_row->second.symmetry[k], pp += paper_row->second.plain[k];
+    row.push_back(format_number(ps / pp, 2));
+  } else {
+    row.push_back("–");
+  }
+  for (int k = 0; k < 5; ++k) row.push_back("");
+  return row;
+}
+
+/// The rows of Table I: per object one row per input, then the ratio row where both symmetry and
+/// plain ran.
+std::vector<std::vector<std::string>> table1_rows(const ExperimentContext& ctx, const Table1Settings& s,
+                                                  bool& apple_footnote) {
   std::vector<std::vector<std::string>> rows;
-  bool apple_footnote = false;
   for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
     const std::string name = ctx.objects[o].spec.full_name();
     const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
-    const auto paper_row = paper_table1().find(paper);
     std::map<std::string, double> avg_s;
     for (const auto& input : s.inputs) {
-      std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), input};
-      // Times per placement over every completed row (ok and suspect: the paper timed every fit);
-      // accuracy and completeness over all completed rows and over the ok rows.
-      double sum = 0;
-      int n = 0;
-      std::vector<TrialRecord> rows_of_input;
-      for (const auto& r : ctx.records)
-        if (r.text("object") == name && r.text("input") == input) rows_of_input.push_back(r);
-      for (const auto& p : placements) {
-        std::vector<TrialRecord> at;
-        for (const auto& r : rows_of_input)
-          if (r.text("location") == p) at.push_back(r);
-        const double ms = results::summarize(at, "", "fit_ms", "mean", results::SummaryRows::kCompleted).value;
-        row.push_back(format_number(ms / 1000.0, 3));
-        if (!std::isnan(ms)) sum += ms, ++n;
-      }
-      const double avg = n ? sum / n / 1000.0 : std::nan("");
+      double avg = 0;
+      rows.push_back(input_row(ctx, name, paper, input, avg, apple_footnote));
       avg_s[input] = avg;
-      row.push_back(format_number(avg, 3));
-      if (paper_row != paper_table1().end()) {
-        const PaperRow& pr = paper_row->second;
-        const double printed = input == "symmetry" ? pr.symmetry_avg : pr.plain_avg;
-        std::string cell = format_number(printed, 3);
-        if (paper == "apple" && input == "symmetry") cell += "¹", apple_footnote = true;
-        row.push_back(cell);
-      } else {
-        row.push_back("–");
-      }
-      int ok = 0, suspect = 0, failed = 0;
-      for (const auto& r : rows_of_input) ok += r.status == "ok", suspect += r.status == "suspect", failed += r.status == "failed";
-      row.push_back(fmt::format("{}/{}/{}", ok, suspect, failed));
-      auto mean = [&](const char* metric, results::SummaryRows which) {
-        return format_number(results::summarize(rows_of_input, "", metric, "mean", which).value, 2);
-      };
-      row.push_back(mean("accuracy_mm", results::SummaryRows::kCompleted));
-      row.push_back(mean("completeness_mm", results::SummaryRows::kCompleted));
-      row.push_back(mean("accuracy_mm", results::SummaryRows::kOk));
-      row.push_back(mean("completeness_mm", results::SummaryRows::kOk));
-      rows.push_back(row);
     }
-    // Time ratio symmetry / plain, ours and the paper's (from its five values).
-    if (avg_s.count("symmetry") && avg_s.count("plain")) {
-      std::vector<std::string> row{name + (paper.empty() ? "" : " (" + paper + ")"), "ratio sym/plain"};
-      for (std::size_t k = 0; k < placements.size(); ++k) row.push_back("");
-      row.push_back(format_number(avg_s["symmetry"] / avg_s["plain"], 2));
-      if (paper_row != paper_table1().end()) {
-        double ps = 0, pp = 0;
-        for (int k = 0; k < 5; ++k) ps += paper_row->second.symmetry[k], pp += paper_row->second.plain[k];
-        row.push_back(format_number(ps / pp, 2));
-      } else {
-        row.push_back("–");
-      }
-      for (int k = 0; k < 5; ++k) row.push_back("");
-      rows.push_back(row);
-    }
+    if (avg_s.count("symmetry") && avg_s.count("plain")) rows.push_back(ratio_row(name, paper, avg_s));
   }
-  std::string md = fmt::format(
+  return rows;
+}
+
+/// The heading and the paragraph saying what the columns are and how the times were taken.
+std::string table1_intro(const ExperimentContext& ctx, const Table1Settings& s) {
+  return fmt::format(
       "# Table I: superquadric fitting times ({})\n\n"
       "Fit time in seconds per placement (the `symmetry` time includes the mirror-plane search, as in the "
       "paper) over every completed row, our average, the paper's average; rows ok / suspect / failed (a suspect "
@@ -268,47 +293,55 @@ std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
       "Kinect, noise model `{}`, seed {}; {}.\n\n",
       ctx.name(), s.sensor.noise.model, ctx.seed(),
       ctx.threads() == 1 ? "one trial at a time" : fmt::format("{} threads: times are wall-clock while other trials run", ctx.threads()));
-  {
-    const std::vector<std::string> header{"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
-                                 "paper avg (s)", "ok/suspect/failed", "accuracy all (mm)", "completeness all (mm)",
-                                 "accuracy ok (mm)", "completeness ok (mm)"};
-    md += results::markdown_table(header, rows);
-    ctx.add_table("Table I", "Fit times per placement and their average beside the paper's (table1.md).", header, rows);
+}
+
+/// The page's chart: the average fit time per object and input, ours beside the paper's (the mean
+/// of its five placements).
+void add_fit_time_chart(ExperimentContext& ctx, const Table1Settings& s) {
+  report::BarChart chart;
+  chart.title = "Table I: superquadric fit time";
+  chart.y_label = "fit time (s)";
+  for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+    const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
+    chart.groups.push_back(paper.empty() ? ctx.objects[o].spec.name : paper);
   }
-  if (ctx.report()) {
-    // Average fit time per object and input, ours beside the paper's.
-    report::BarChart chart;
-    chart.title = "Table I: superquadric fit time";
-    chart.y_label = "fit time (s)";
+  for (const auto& input : s.inputs) {
+    std::vector<double> ours, theirs;
     for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
+      std::vector<results::TrialRecord> subset;
+      for (const auto& r : ctx.records)
+        if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("input") == input) subset.push_back(r);
+      ours.push_back(results::summarize(subset, "", "fit_ms", "mean", results::SummaryRows::kCompleted).value / 1000.0);
       const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
-      chart.groups.push_back(paper.empty() ? ctx.objects[o].spec.name : paper);
-    }
-    for (const auto& input : s.inputs) {
-      std::vector<double> ours, theirs;
-      for (std::size_t o = 0; o < ctx.objects.size(); ++o) {
-        std::vector<results::TrialRecord> subset;
-        for (const auto& r : ctx.records)
-          if (r.text("object") == ctx.objects[o].spec.full_name() && r.text("input") == input) subset.push_back(r);
-        ours.push_back(results::summarize(subset, "", "fit_ms", "mean", results::SummaryRows::kCompleted).value / 1000.0);
-        const std::string paper = o < s.paper_names.size() ? s.paper_names[o] : "";
-        const auto pr = paper_table1().find(paper);
-        double avg = std::nan("");
-        if (pr != paper_table1().end()) {
-          const auto& v = input == "symmetry" ? pr->second.symmetry : pr->second.plain;
-          avg = (v[0] + v[1] + v[2] + v[3] + v[4]) / 5.0;
-        }
-        theirs.push_back(avg);
+      const auto pr = paper_table1().find(paper);
+      double avg = std::nan("");
+      if (pr != paper_table1().end()) {
+        const auto& v = input == "symmetry" ? pr->second.symmetry : pr->second.plain;
+        avg = (v[0] + v[1] + v[2] + v[3] + v[4]) / 5.0;
       }
-      chart.series.push_back("ours, " + input);
-      chart.values.push_back(ours);
-      chart.series.push_back("paper, " + input);
-      chart.values.push_back(theirs);
+      theirs.push_back(avg);
     }
-    ctx.add_figure("Table I", report::bar_chart(chart), "table1_fit_time.png",
-                   "Average fit time per object (the symmetry input includes the plane search), ours and the paper's "
-                   "(mean of its five placements).");
+    chart.series.push_back("ours, " + input);
+    chart.values.push_back(ours);
+    chart.series.push_back("paper, " + input);
+    chart.values.push_back(theirs);
   }
+  ctx.add_figure("Table I", report::bar_chart(chart), "table1_fit_time.png",
+                 "Average fit time per object (the symmetry input includes the plane search), ours and the paper's "
+                 "(mean of its five placements).");
+}
+
+/// table1.md, and the same table and the fit-time chart on the page.
+std::string markdown(ExperimentContext& ctx, const Table1Settings& s) {
+  bool apple_footnote = false;
+  const std::vector<std::vector<std::string>> rows = table1_rows(ctx, s, apple_footnote);
+  std::string md = table1_intro(ctx, s);
+  const std::vector<std::string> header{"object", "input", "P1 (s)", "P2 (s)", "P3 (s)", "P4 (s)", "P5 (s)", "avg (s)",
+                                        "paper avg (s)", "ok/suspect/failed", "accuracy all (mm)", "completeness all (mm)",
+                                        "accuracy ok (mm)", "completeness ok (mm)"};
+  md += results::markdown_table(header, rows);
+  ctx.add_table("Table I", "Fit times per placement and their average beside the paper's (table1.md).", header, rows);
+  if (ctx.report()) add_fit_time_chart(ctx, s);
   if (apple_footnote)
     md += "\n¹ The paper prints 0.05 s, although its five values (0.02, 0.13, 0.01, 0.06, 0.07) average 0.058 s; "
           "the paper's ratio is computed from the five values.\n";

@@ -5,12 +5,15 @@
 // random feasible start.
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <spdlog/spdlog.h>
 
 #include <fmt/format.h>
 
 #include "app/app.hpp"
 #include "app/exit_codes.hpp"
+#include "app/measures.hpp"
 #include "grasp/grasp.hpp"
 #include "app/judges.hpp"
 
@@ -68,78 +71,102 @@ Json judge_grasps(const GraspOptions& options, const io::NormalizedMesh& loaded,
   return all;
 }
 
+/// The mesh of --mesh imported and normalized, standing at --location.
+struct PlacedMesh {
+  io::NormalizedMesh loaded;  ///< object frame
+  Pose world_T_object;
+  Mesh mesh;                  ///< world frame
+};
+
+/// Checks the options, imports the mesh and stands it at its location. InputError for a bad option,
+/// a mesh that cannot be read, or one that encloses no volume (the planner needs its centre of mass).
+PlacedMesh place_mesh(const GraspOptions& options) {
+  if (options.family != "rotational" && options.family != "linear" && options.family != "none")
+    throw InputError("--family '" + options.family + "' is not one of rotational, linear, none");
+  if (options.axis_direction.norm() < 1e-9) throw InputError("--axis-direction must not be the zero vector");
+  const TableLocation location = table_location(options.location);
+  io::MeshImportOptions import;
+  import.units = io::parse_length_unit(options.units);
+  PlacedMesh p;
+  p.loaded = io::load_mesh(options.mesh, import);
+  for (const auto& w : p.loaded.warnings) spdlog::warn("{}: {}", options.mesh.string(), w);
+  p.world_T_object = Pose::Identity();
+  p.world_T_object.linear() = Eigen::AngleAxisd(location.yaw, Vec3::UnitZ()).toRotationMatrix();
+  p.world_T_object.translation() = Vec3(location.xy.x(), location.xy.y(), 0.0);
+  p.mesh = transformed(p.loaded.mesh, p.world_T_object);
+  // An open sheet or a single triangle is not a solid.
+  if (!(std::abs(signed_volume(p.mesh)) > 1e-12))
+    throw InputError(options.mesh.string() + ": the mesh encloses no volume (a closed surface is needed to plan grasps)");
+  return p;
+}
+
+/// The grasp family --family and --axis-point / --axis-direction (object frame) give, in the world.
+grasp::GraspFamily family_of(const GraspOptions& options, const PlacedMesh& placed) {
+  const grasp::GraspFamily::Kind kind = options.family == "rotational" ? grasp::GraspFamily::Kind::rotational
+                                        : options.family == "linear"   ? grasp::GraspFamily::Kind::linear
+                                                                       : grasp::GraspFamily::Kind::none;
+  const Line axis{placed.world_T_object * options.axis_point,
+                  (placed.world_T_object.linear() * options.axis_direction).normalized()};
+  return family_on_mesh(kind, axis, placed.mesh);
+}
+
+/// The eq. 4 manipulability search from a random feasible start of the plan: the grasp it ends on
+/// with the arm's angle, IK branch, joints and manipulability; nothing when the plan has no grasp.
+std::optional<Json> best_grasp(const grasp::GraspPlanner& planner, const grasp::ArmReach& arm,
+                               const grasp::GraspFamily& family, const grasp::GraspPlan& plan, RandomStream& rng) {
+  const grasp::SearchOptions search;
+  const auto start = grasp::random_start(plan, arm, search, rng);
+  if (!start) return std::nullopt;
+  const grasp::SearchResult r = grasp::optimize_manipulability(
+      planner, family, plan.seeds.at(std::size_t(start->grasp.family)), start->grasp, start->solution, search);
+  Json best = grasp_json(r.grasp);
+  best["arm_angle_rad"] = r.solution.psi;
+  best["ik_branch"] = r.solution.branch;
+  Json q = Json::array();
+  for (int i = 0; i < 7; ++i) q.push_back(r.solution.q[i]);
+  best["joints_rad"] = q;
+  best["manipulability_initial"] = r.manipulability_initial;
+  best["manipulability_final"] = r.manipulability_final;
+  best["search_moves"] = r.moves;
+  return best;
+}
+
+/// grasps.json's header: what was planned on and the plan's counts, rejections and time.
+Json plan_json(const GraspOptions& options, const grasp::GraspFamily& family, const grasp::GraspPlan& plan) {
+  Json out = Json::object();
+  out["mesh"] = options.mesh.string();
+  out["location"] = options.location;
+  out["family"] = options.family;
+  out["axis_point_m"] = vec_json(family.axis.point);
+  out["axis_direction"] = vec_json(family.axis.direction);
+  out["arm"] = options.arm;
+  out["candidates"] = plan.candidates;
+  out["seeds"] = plan.seeds.size();
+  out["grasps_count"] = plan.grasps.size();
+  Json rejected = Json::object();
+  for (std::size_t v = 1; v < plan.rejected.size(); ++v) rejected[grasp::to_string(grasp::Verdict(v))] = plan.rejected[v];
+  out["rejected"] = rejected;
+  out["plan_ms"] = plan.plan_ms;
+  return out;
+}
+
 }  // namespace
 
 int grasp_command(const GraspOptions& options) {
   return run_verb([&] {
-    if (options.family != "rotational" && options.family != "linear" && options.family != "none")
-      throw InputError("--family '" + options.family + "' is not one of rotational, linear, none");
-    if (options.axis_direction.norm() < 1e-9) throw InputError("--axis-direction must not be the zero vector");
-    const TableLocation location = table_location(options.location);
-    io::MeshImportOptions import;
-    import.units = io::parse_length_unit(options.units);
-    const io::NormalizedMesh loaded = io::load_mesh(options.mesh, import);
-    for (const auto& w : loaded.warnings) spdlog::warn("{}: {}", options.mesh.string(), w);
-    Pose world_T_object = Pose::Identity();
-    world_T_object.linear() = Eigen::AngleAxisd(location.yaw, Vec3::UnitZ()).toRotationMatrix();
-    world_T_object.translation() = Vec3(location.xy.x(), location.xy.y(), 0.0);
-    const Mesh mesh = transformed(loaded.mesh, world_T_object);
-    // The planner needs a solid (its centre of mass): an open sheet or a single triangle is not one.
-    if (!(std::abs(signed_volume(mesh)) > 1e-12))
-      throw InputError(options.mesh.string() + ": the mesh encloses no volume (a closed surface is needed to plan grasps)");
-
-    grasp::GraspFamily family;
-    family.kind = options.family == "rotational" ? grasp::GraspFamily::Kind::rotational
-                  : options.family == "linear"   ? grasp::GraspFamily::Kind::linear
-                                                 : grasp::GraspFamily::Kind::none;
-    family.axis.point = world_T_object * options.axis_point;
-    family.axis.direction = (world_T_object.linear() * options.axis_direction).normalized();
-    family.alpha_min = std::numeric_limits<double>::infinity();
-    family.alpha_max = -std::numeric_limits<double>::infinity();
-    for (const Vec3& v : mesh.vertices) {
-      const double a = (v - family.axis.point).dot(family.axis.direction);
-      family.alpha_min = std::min(family.alpha_min, a);
-      family.alpha_max = std::max(family.alpha_max, a);
-    }
+    const PlacedMesh placed = place_mesh(options);
+    const grasp::GraspFamily family = family_of(options, placed);
     grasp::PlannerOptions planner_options;
     planner_options.gripper.opening_margin = options.opening_margin;
     const grasp::ArmReach arm;
-    const grasp::GraspPlanner planner(mesh, grasp::Obstacles{}, planner_options, options.arm ? &arm : nullptr);
+    const grasp::GraspPlanner planner(placed.mesh, grasp::Obstacles{}, planner_options, options.arm ? &arm : nullptr);
     RandomStream rng(StreamKey{options.seed, "grasp", options.mesh.filename().string(), options.location, 0, "grasp"});
     const grasp::GraspPlan plan = planner.plan(family, rng);
 
-    Json out = Json::object();
-    out["mesh"] = options.mesh.string();
-    out["location"] = options.location;
-    out["family"] = options.family;
-    out["axis_point_m"] = vec_json(family.axis.point);
-    out["axis_direction"] = vec_json(family.axis.direction);
-    out["arm"] = options.arm;
-    out["candidates"] = plan.candidates;
-    out["seeds"] = plan.seeds.size();
-    out["grasps_count"] = plan.grasps.size();
-    Json rejected = Json::object();
-    for (std::size_t v = 1; v < plan.rejected.size(); ++v) rejected[grasp::to_string(grasp::Verdict(v))] = plan.rejected[v];
-    out["rejected"] = rejected;
-    out["plan_ms"] = plan.plan_ms;
-    if (options.arm) {
-      const grasp::SearchOptions search;
-      if (const auto start = grasp::random_start(plan, arm, search, rng)) {
-        const grasp::SearchResult r = grasp::optimize_manipulability(
-            planner, family, plan.seeds.at(std::size_t(start->grasp.family)), start->grasp, start->solution, search);
-        Json best = grasp_json(r.grasp);
-        best["arm_angle_rad"] = r.solution.psi;
-        best["ik_branch"] = r.solution.branch;
-        Json q = Json::array();
-        for (int i = 0; i < 7; ++i) q.push_back(r.solution.q[i]);
-        best["joints_rad"] = q;
-        best["manipulability_initial"] = r.manipulability_initial;
-        best["manipulability_final"] = r.manipulability_final;
-        best["search_moves"] = r.moves;
-        out["best"] = best;
-      }
-    }
-    if (options.judge != "none") out["executions"] = judge_grasps(options, loaded, world_T_object, plan, planner_options);
+    Json out = plan_json(options, family, plan);
+    if (options.arm)
+      if (const std::optional<Json> best = best_grasp(planner, arm, family, plan, rng)) out["best"] = *best;
+    if (options.judge != "none") out["executions"] = judge_grasps(options, placed.loaded, placed.world_T_object, plan, planner_options);
     Json grasps = Json::array();
     for (const auto& g : plan.grasps) grasps.push_back(grasp_json(g));
     out["grasps"] = grasps;

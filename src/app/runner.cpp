@@ -156,145 +156,189 @@ int merge_command(const MergeOptions& options) {
   });
 }
 
-int execute_run(const RunOptions& options, const std::map<std::string, std::vector<results::TrialRecord>>* merged) {
-  {
-    const Stopwatch wall;
-    const io::ConfigSection config = io::ConfigSection::load_file(options.config);
-    const std::string name = config.string("name", options.config.stem().string(),
-                                           "run name: default output folder results/<name>/ (default: file stem)");
-    std::vector<std::string> names;
-    for (const auto& e : experiments()) names.push_back(e.name);
-    const std::string experiment_name = config.required_string("experiment", "which experiment runs", names);
-    const Experiment& experiment = *std::find_if(experiments().begin(), experiments().end(),
-                                                 [&](const Experiment& e) { return e.name == experiment_name; });
-    const long config_seed = config.integer("seed", 1, "seed of every random stream", 0, std::numeric_limits<long>::max());
-    const std::uint64_t seed = options.seed ? *options.seed : std::uint64_t(config_seed);
-    const long config_threads = config.integer("threads", 0, "worker threads for trials; 0 = all cores", 0, 4096);
-    int threads = options.threads ? *options.threads : int(config_threads);
-    if (threads <= 0) threads = tbb::info::default_concurrency();
+namespace {
 
-    const bool scene = experiment.simulates_scene && experiment.simulates_scene(config);
-    std::vector<std::string> locations{"-"};
-    int trials = 1;
-    if (experiment.uses_locations || scene) {
-      locations = config.strings("locations", {"C3"}, "table locations: grid cells A1..D5 or placements P1..P5");
-      if (locations.empty()) config.fail("locations", "is empty: expected at least one table location");
-      for (const auto& l : locations) {
-        try {
-          (void)table_location(l);
-        } catch (const InputError& e) {
-          config.fail("locations", e.what());
-        }
+/// What a run's config asks for, read and checked before any work (every config error first).
+struct RunPlan {
+  std::string name, experiment_name;
+  const Experiment* experiment = nullptr;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::vector<std::string> locations{"-"};
+  int trials = 1;
+  std::function<void(ExperimentContext&)> work;
+  std::shared_ptr<const ObjectResolver> resolver;
+  std::vector<io::ObjectSpec> specs;
+  std::string split;
+  std::vector<std::string> halves;
+};
+
+/// Reads the run's keys in the order their errors are reported: name, experiment, seed, threads,
+/// locations and trials, the experiment's own keys, the objects, the split; then any unknown key.
+RunPlan read_run_plan(const RunOptions& options, const io::ConfigSection& config) {
+  RunPlan p;
+  p.name = config.string("name", options.config.stem().string(),
+                         "run name: default output folder results/<name>/ (default: file stem)");
+  std::vector<std::string> names;
+  for (const auto& e : experiments()) names.push_back(e.name);
+  p.experiment_name = config.required_string("experiment", "which experiment runs", names);
+  p.experiment = &*std::find_if(experiments().begin(), experiments().end(),
+                                [&](const Experiment& e) { return e.name == p.experiment_name; });
+  const Experiment& experiment = *p.experiment;
+  const long config_seed = config.integer("seed", 1, "seed of every random stream", 0, std::numeric_limits<long>::max());
+  p.seed = options.seed ? *options.seed : std::uint64_t(config_seed);
+  const long config_threads = config.integer("threads", 0, "worker threads for trials; 0 = all cores", 0, 4096);
+  p.threads = options.threads ? *options.threads : int(config_threads);
+  if (p.threads <= 0) p.threads = tbb::info::default_concurrency();
+
+  const bool scene = experiment.simulates_scene && experiment.simulates_scene(config);
+  if (experiment.uses_locations || scene) {
+    p.locations = config.strings("locations", {"C3"}, "table locations: grid cells A1..D5 or placements P1..P5");
+    if (p.locations.empty()) config.fail("locations", "is empty: expected at least one table location");
+    for (const auto& l : p.locations) {
+      try {
+        (void)table_location(l);
+      } catch (const InputError& e) {
+        config.fail("locations", e.what());
       }
-      trials = int(config.integer("trials", 1, "trials per object and location", 1, 1000000));
     }
-    auto work = experiment.prepare(config);
-    auto resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
-    std::vector<io::ObjectSpec> specs;
-    if (experiment.uses_objects || scene) specs = resolve_objects(config, *resolver);
-    const std::string split = config.string("split", "none",
-                             "none, or name-halves: the objects sorted by name, the first half (rounded up) the "
-                             "tuning half, the rest held aside; rows carry `half` and `category` and the tables "
-                             "report each half apart",
-                             {"none", "name-halves"});
-    const std::vector<std::string> halves = object_halves(specs, split);
-    config.check_no_unknown_keys();
-    // Output files are named by safe_file_stem(name): two objects must not share one.
-    std::map<std::string, std::string> stems;
-    for (const auto& spec : specs) {
-      const auto [it, fresh] = stems.emplace(spec.file_stem(), spec.full_name());
-      if (!fresh && it->second != spec.full_name())
-        config.fail("objects", fmt::format("'{}' and '{}' would write the same files (as '{}'): rename one",
-                                           it->second, spec.full_name(), spec.file_stem()));
-    }
-
-    const fs::path out_dir = options.out ? *options.out : fs::path("results") / name;
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec) throw InputError(out_dir.string() + ": cannot create the output folder: " + ec.message());
-    // One writer per output folder: a second run into it (another seed, a resume while the first
-    // still runs) is refused instead of mixing their journals.
-    const OutputLock lock(out_dir);
-    remove_temporaries(out_dir);
-    spdlog::info("run '{}': experiment {}, {} objects, seed {}, {} threads -> {}", name, experiment_name,
-                 specs.size(), seed, threads, out_dir.string());
-
-    ExperimentContext ctx(config, name, experiment_name, out_dir, seed, threads);
-    ctx.resolver = resolver;
-    ctx.locations = locations;
-    ctx.trials = trials;
-    ctx.split = split;
-    ctx.halves = halves;
-    ctx.objects.resize(specs.size());
-    ctx.set_report(options.report);
-    // The journal: what a --resume or a merge reads back (docs/RESULTS.md).
-    JournalHeader header{experiment_name, fs::absolute(options.config).lexically_normal().string(),
-                         config_hash(config.text()), seed,
-                         options.shard ? fmt::format("{}/{}", options.shard->first, options.shard->second) : ""};
-    const fs::path journal = out_dir / "trials.jsonl";
-    if (merged) {
-      ctx.set_prior(*merged, false);
-      std::string text = header.line() + "\n";
-      for (const auto& [key, rows] : *merged) {
-        results::Json recs = results::Json::array();
-        for (const auto& r : rows) recs.push_back(record_json(r));
-        text += journal_line(key, journal_stamp(header), recs) + "\n";
-      }
-      write_file_atomic(journal.string(), text);
-      ctx.set_journal(journal, header.line(), false, journal_stamp(header));
-    } else if (options.resume && fs::exists(journal)) {
-      Journal j = read_journal(journal);
-      if (j.header.experiment != header.experiment || j.header.config_hash != header.config_hash ||
-          j.header.seed != header.seed || j.header.shard != header.shard)
-        throw InputError(journal.string() + ": written by another config, seed or shard; run without --resume or "
-                         "with another --out");
-      spdlog::info("resuming {}: {} trials done", out_dir.string(), j.trials.size());
-      ctx.set_prior(std::move(j.trials), true);
-      ctx.set_journal(journal, header.line(), false, journal_stamp(header));
-    } else {
-      if (options.resume) spdlog::warn("{}: nothing to resume, starting the run", journal.string());
-      ctx.set_journal(journal, header.line(), true, journal_stamp(header));
-    }
-    if (options.shard) ctx.set_shard(options.shard->first, options.shard->second);
-    // Every mesh loads before any trial: a broken file is bad input (exit 2), not a failed row.
-    std::vector<std::string> errors(specs.size());
-    tbb::task_arena arena(threads);
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t(0), specs.size(), [&](std::size_t i) {
-        try {
-          LoadedObject& o = ctx.objects[i];
-          o.spec = specs[i];
-          const Stopwatch load;
-          o.mesh = io::load_object_mesh(o.spec, out_dir / "meshes");
-          o.load_ms = load.elapsed_ms();
-        } catch (const std::exception& e) {
-          errors[i] = e.what();
-        }
-      });
-    });
-    for (const auto& e : errors)
-      if (!e.empty()) throw InputError(e);
-
-    work(ctx);
-
-    std::size_t failed = 0, suspect = 0;
-    for (const auto& r : ctx.records) failed += r.status == "failed", suspect += r.status == "suspect";
-    ctx.summaries.push_back({"all", "failed_trials", "value", double(failed), ctx.records.size()});
-    ctx.summaries.push_back({"all", "suspect_trials", "value", double(suspect), ctx.records.size()});
-    ctx.summaries.push_back({"all", "ok_fraction", "value",
-                             ctx.records.empty() ? 0.0 : double(ctx.records.size() - failed - suspect) / double(ctx.records.size()),
-                             ctx.records.size()});
-    results::RunInfo run{name, experiment_name, options.config.string(), config.text(), seed, threads, wall.elapsed_ms()};
-    ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
-    ctx.write_output("results.json", results::make_results_json(run, ctx.records, ctx.summaries).dump() + "\n");
-    if (ctx.report()) write_page(ctx, experiment, run, failed);
-    for (const auto& r : ctx.records)
-      if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.text("object"),
-                                              r.text("location"), r.number("trial"), r.reason);
-    spdlog::info("{} trials, {} suspect, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), suspect, failed, run.wall_ms,
-                 fmt::join(ctx.outputs(), ", "));
-    return int(ExitCode::kOk);
+    p.trials = int(config.integer("trials", 1, "trials per object and location", 1, 1000000));
   }
+  p.work = experiment.prepare(config);
+  p.resolver = std::make_shared<const ObjectResolver>(config, options.meshes);
+  if (experiment.uses_objects || scene) p.specs = resolve_objects(config, *p.resolver);
+  p.split = config.string("split", "none",
+                          "none, or name-halves: the objects sorted by name, the first half (rounded up) the "
+                          "tuning half, the rest held aside; rows carry `half` and `category` and the tables "
+                          "report each half apart",
+                          {"none", "name-halves"});
+  p.halves = object_halves(p.specs, p.split);
+  config.check_no_unknown_keys();
+  return p;
+}
+
+/// Output files are named by safe_file_stem(name): two objects must not share one.
+void check_distinct_file_stems(const io::ConfigSection& config, const std::vector<io::ObjectSpec>& specs) {
+  std::map<std::string, std::string> stems;
+  for (const auto& spec : specs) {
+    const auto [it, fresh] = stems.emplace(spec.file_stem(), spec.full_name());
+    if (!fresh && it->second != spec.full_name())
+      config.fail("objects", fmt::format("'{}' and '{}' would write the same files (as '{}'): rename one",
+                                         it->second, spec.full_name(), spec.file_stem()));
+  }
+}
+
+/// The journal (docs/RESULTS.md): a merge writes its shards' trials as the journal and takes them
+/// all from it; a resume takes the trials of a journal of the same config, seed and shard; a fresh
+/// run truncates it.
+void open_journal(ExperimentContext& ctx, const RunOptions& options, const JournalHeader& header, const fs::path& journal,
+                  const std::map<std::string, std::vector<results::TrialRecord>>* merged) {
+  if (merged) {
+    ctx.set_prior(*merged, false);
+    std::string text = header.line() + "\n";
+    for (const auto& [key, rows] : *merged) {
+      results::Json recs = results::Json::array();
+      for (const auto& r : rows) recs.push_back(record_json(r));
+      text += journal_line(key, journal_stamp(header), recs) + "\n";
+    }
+    write_file_atomic(journal.string(), text);
+    ctx.set_journal(journal, header.line(), false, journal_stamp(header));
+  } else if (options.resume && fs::exists(journal)) {
+    Journal j = read_journal(journal);
+    if (j.header.experiment != header.experiment || j.header.config_hash != header.config_hash ||
+        j.header.seed != header.seed || j.header.shard != header.shard)
+      throw InputError(journal.string() + ": written by another config, seed or shard; run without --resume or "
+                       "with another --out");
+    spdlog::info("resuming {}: {} trials done", ctx.out_dir().string(), j.trials.size());
+    ctx.set_prior(std::move(j.trials), true);
+    ctx.set_journal(journal, header.line(), false, journal_stamp(header));
+  } else {
+    if (options.resume) spdlog::warn("{}: nothing to resume, starting the run", journal.string());
+    ctx.set_journal(journal, header.line(), true, journal_stamp(header));
+  }
+}
+
+/// Every mesh loads before any trial, on `threads` threads: a broken file is bad input (exit 2),
+/// not a failed row.
+void load_objects(ExperimentContext& ctx, const std::vector<io::ObjectSpec>& specs, int threads) {
+  std::vector<std::string> errors(specs.size());
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t(0), specs.size(), [&](std::size_t i) {
+      try {
+        LoadedObject& o = ctx.objects[i];
+        o.spec = specs[i];
+        const Stopwatch load;
+        o.mesh = io::load_object_mesh(o.spec, ctx.out_dir() / "meshes");
+        o.load_ms = load.elapsed_ms();
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    });
+  });
+  for (const auto& e : errors)
+    if (!e.empty()) throw InputError(e);
+}
+
+/// After the work: the run-wide summaries, results.json, the page, and the log of failed rows.
+void finish_run(ExperimentContext& ctx, const RunOptions& options, const io::ConfigSection& config, const RunPlan& plan,
+                const Stopwatch& wall) {
+  std::size_t failed = 0, suspect = 0;
+  for (const auto& r : ctx.records) failed += r.status == "failed", suspect += r.status == "suspect";
+  ctx.summaries.push_back({"all", "failed_trials", "value", double(failed), ctx.records.size()});
+  ctx.summaries.push_back({"all", "suspect_trials", "value", double(suspect), ctx.records.size()});
+  ctx.summaries.push_back({"all", "ok_fraction", "value",
+                           ctx.records.empty() ? 0.0 : double(ctx.records.size() - failed - suspect) / double(ctx.records.size()),
+                           ctx.records.size()});
+  results::RunInfo run{plan.name, plan.experiment_name, options.config.string(), config.text(), plan.seed, plan.threads,
+                       wall.elapsed_ms()};
+  ctx.summaries.push_back({"all", "wall_ms", "value", run.wall_ms, ctx.records.size()});
+  ctx.write_output("results.json", results::make_results_json(run, ctx.records, ctx.summaries).dump() + "\n");
+  if (ctx.report()) write_page(ctx, *plan.experiment, run, failed);
+  for (const auto& r : ctx.records)
+    if (r.status == "failed") spdlog::warn("failed: {} {} t{}: {}", r.text("object"),
+                                            r.text("location"), r.number("trial"), r.reason);
+  spdlog::info("{} trials, {} suspect, {} failed, {:.0f} ms; wrote {}", ctx.records.size(), suspect, failed, run.wall_ms,
+               fmt::join(ctx.outputs(), ", "));
+}
+
+}  // namespace
+
+int execute_run(const RunOptions& options, const std::map<std::string, std::vector<results::TrialRecord>>* merged) {
+  const Stopwatch wall;
+  const io::ConfigSection config = io::ConfigSection::load_file(options.config);
+  const RunPlan plan = read_run_plan(options, config);
+  check_distinct_file_stems(config, plan.specs);
+
+  const fs::path out_dir = options.out ? *options.out : fs::path("results") / plan.name;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir.string() + ": cannot create the output folder: " + ec.message());
+  // One writer per output folder: a second run into it (another seed, a resume while the first
+  // still runs) is refused instead of mixing their journals.
+  const OutputLock lock(out_dir);
+  remove_temporaries(out_dir);
+  spdlog::info("run '{}': experiment {}, {} objects, seed {}, {} threads -> {}", plan.name, plan.experiment_name,
+               plan.specs.size(), plan.seed, plan.threads, out_dir.string());
+
+  ExperimentContext ctx(config, plan.name, plan.experiment_name, out_dir, plan.seed, plan.threads);
+  ctx.resolver = plan.resolver;
+  ctx.locations = plan.locations;
+  ctx.trials = plan.trials;
+  ctx.split = plan.split;
+  ctx.halves = plan.halves;
+  ctx.objects.resize(plan.specs.size());
+  ctx.set_report(options.report);
+  const JournalHeader header{plan.experiment_name, fs::absolute(options.config).lexically_normal().string(),
+                             config_hash(config.text()), plan.seed,
+                             options.shard ? fmt::format("{}/{}", options.shard->first, options.shard->second) : ""};
+  open_journal(ctx, options, header, out_dir / "trials.jsonl", merged);
+  if (options.shard) ctx.set_shard(options.shard->first, options.shard->second);
+  load_objects(ctx, plan.specs, plan.threads);
+
+  plan.work(ctx);
+  finish_run(ctx, options, config, plan, wall);
+  return int(ExitCode::kOk);
 }
 
 }  // namespace symgrasp::app

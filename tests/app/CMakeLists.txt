@@ -1,4 +1,4 @@
-symgrasp_test(test_cli SOURCES test_cli.cpp LIBS symgrasp::results)
+symgrasp_test(test_cli SOURCES test_cli.cpp LIBS symgrasp::results symgrasp::app)
 target_compile_definitions(test_cli PRIVATE SYMGRASP_BENCH_EXE="$<TARGET_FILE:bench>")
 add_dependencies(test_cli bench)
 

@@ -1,4 +1,5 @@
-// End-to-end tests of the bench command line: exit codes and the messages users see.
+// End-to-end tests of the bench command line: exit codes and the messages users see; and unit tests
+// of the measures the verbs take (app/measures.hpp).
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -12,6 +13,8 @@
 #include <map>
 #include <sstream>
 
+#include "app/measures.hpp"
+#include "core/shapes.hpp"
 #include "results/results.hpp"
 
 namespace fs = std::filesystem;
@@ -879,4 +882,73 @@ TEST(Cli, CapturesCompletesASimulatedCaptureSetAsBenchCompleteDoes) {
   const BenchRun refused = bench("run --config " + bad.string() + " --out " + (d / "bad").string());
   EXPECT_EQ(refused.code, 2) << refused.output;
   EXPECT_NE(refused.output.find("'captures.folder'"), std::string::npos) << refused.output;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The measures of app/measures.hpp.
+
+using symgrasp::Plane;
+using symgrasp::Vec3;
+
+TEST(AppSteps, LowestPointTableHasEveryPointOnOrAboveIt) {
+  // A camera-frame cloud (y down): "up" is -y, given unnormalized.
+  const std::vector<Vec3> points{{0.1, 0.20, 1.0}, {-0.2, 0.35, 1.1}, {0.0, 0.31, 0.9}, {0.05, -0.1, 1.2}};
+  const Plane table = symgrasp::app::lowest_point_table(points, Vec3(0, -2, 0));
+  EXPECT_EQ(table.normal, Vec3(0, -1, 0));
+  double lowest = 1e9;
+  for (const Vec3& p : points) {
+    EXPECT_GE(table.signed_distance(p), 0.0);
+    lowest = std::min(lowest, table.signed_distance(p));
+  }
+  EXPECT_EQ(lowest, 0.0);  // through the lowest point (y = 0.35) exactly
+  EXPECT_EQ(table.offset, 0.35);
+}
+
+TEST(AppSteps, StoredPlanesAreTurnedTowardTheSensor) {
+  // The plane z = 1 stored facing away from a sensor at the origin: flipped, once.
+  Eigen::Vector4d abcd(0, 0, 1, -1);
+  EXPECT_TRUE(symgrasp::app::turn_toward_viewpoint(abcd, Vec3::Zero()));
+  EXPECT_EQ(abcd, Eigen::Vector4d(0, 0, -1, 1));
+  EXPECT_GT(abcd.head<3>().dot(Vec3::Zero()) + abcd[3], 0.0);
+  EXPECT_FALSE(symgrasp::app::turn_toward_viewpoint(abcd, Vec3::Zero()));
+  EXPECT_EQ(abcd, Eigen::Vector4d(0, 0, -1, 1));
+  // A sensor above the table z = 0 with the normal already up: kept.
+  Eigen::Vector4d up(0, 0, 2, 0);
+  EXPECT_FALSE(symgrasp::app::turn_toward_viewpoint(up, Vec3(0, 0, 1)));
+}
+
+TEST(AppSteps, SizeErrorsAreRelativePerDimension) {
+  const symgrasp::app::SizeErrors e = symgrasp::app::size_errors(Vec3(0.11, 0.08, 0.05), Vec3(0.10, 0.10, 0.05));
+  EXPECT_NEAR(e.max, 0.2, 1e-12);                  // 80 mm for 100 mm
+  EXPECT_NEAR(e.mean, (0.1 + 0.2 + 0.0) / 3, 1e-12);
+  const symgrasp::app::SizeErrors exact = symgrasp::app::size_errors(Vec3(0.3, 0.2, 0.1), Vec3(0.3, 0.2, 0.1));
+  EXPECT_EQ(exact.max, 0.0);
+  EXPECT_EQ(exact.mean, 0.0);
+}
+
+TEST(AppSteps, HeightsAreMeasuredAlongTheTableNormal) {
+  const Plane table{Vec3::UnitZ(), -0.5};  // z = 0.5
+  const std::vector<Vec3> observed{{0, 0, 0.55}, {0.1, 0, 0.62}, {0, 0.1, 0.48}};
+  const std::vector<Vec3> completed{{0, 0, 0.49}, {0.2, 0, 0.63}, {0, 0, 0.60}};
+  const symgrasp::app::Heights h = symgrasp::app::heights_above_table(observed, completed, table);
+  EXPECT_NEAR(h.observed, 0.12, 1e-12);   // the top's height above the table
+  EXPECT_NEAR(h.completed, 0.14, 1e-12);  // top minus bottom, the part below the table included
+  // Nothing observed above the table: height 0, not negative.
+  EXPECT_EQ(symgrasp::app::heights_above_table({{0, 0, 0.4}}, completed, table).observed, 0.0);
+}
+
+TEST(AppSteps, AGraspFamilySpansTheMeshAlongItsAxis) {
+  // A 4 cm x 6 cm box 10 cm tall; the axis along x through (0.01, 0, 0.03).
+  const symgrasp::Mesh box = symgrasp::make_extruded_polygon({{-0.02, -0.03}, {0.02, -0.03}, {0.02, 0.03}, {-0.02, 0.03}}, 0.10);
+  const symgrasp::Line axis{Vec3(0.01, 0, 0.03), Vec3::UnitX()};
+  const auto family = symgrasp::app::family_on_mesh(symgrasp::grasp::GraspFamily::Kind::linear, axis, box);
+  EXPECT_EQ(family.kind, symgrasp::grasp::GraspFamily::Kind::linear);
+  EXPECT_EQ(family.axis.point, axis.point);
+  EXPECT_NEAR(family.alpha_min, -0.03, 1e-12);
+  EXPECT_NEAR(family.alpha_max, 0.01, 1e-12);
+  // Along z from the base: the box's height.
+  const auto up = symgrasp::app::family_on_mesh(symgrasp::grasp::GraspFamily::Kind::rotational,
+                                                symgrasp::Line{Vec3::Zero(), Vec3::UnitZ()}, box);
+  EXPECT_NEAR(up.alpha_min, 0.0, 1e-12);
+  EXPECT_NEAR(up.alpha_max, 0.10, 1e-12);
 }
