@@ -44,7 +44,7 @@ void BM_ManipulabilitySearch(benchmark::State& state) {
   const grasp::GraspPlan plan = planner.plan(can_family(), rng);
   const grasp::SearchOptions options;
   RandomStream start_rng(StreamKey{1, "bench_grasp", "can", "C3", 0, "start"});
-  const auto start = grasp::random_start(plan, arm, options, start_rng);
+  const auto start = grasp::random_start(plan, arm, planner.options().steps, start_rng);
   if (!start) {
     state.SkipWithError("no feasible start");
     return;

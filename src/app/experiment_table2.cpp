@@ -161,7 +161,7 @@ void execute_once(const Table2Settings& s, const CellPlan& cell, const Execution
                   const grasp::ExecutionOptions& eo, TrialRecord r, RandomStream& rng, bool first,
                   std::vector<TrialRecord>& rows, FirstExecution& first_execution) {
   Stopwatch search_clock;
-  const auto start = grasp::random_start(cell.plan, cell.arm, s.search, rng);
+  const auto start = grasp::random_start(cell.plan, cell.arm, s.planner.steps, rng);
   if (!start) {
     for (const auto& name : s.judges) {
       TrialRecord j = r;
@@ -611,8 +611,9 @@ void read_table2_section(const io::ConfigSection& config, Table2Settings& s) {
   }
 }
 
-/// The section `grasp`: the gripper, the planner's checks and steps, and the eq. 4 search's steps
-/// (δφ and δα the planner's); execution checks friction and the approach as planning does.
+/// The section `grasp`: the gripper, the planner's checks and its lattice (grasp::FamilySteps: δφ,
+/// δα and the δψ of the IK filter and the eq. 4 search); execution checks friction and the
+/// approach as planning does.
 void read_grasp_section(const io::ConfigSection& config, Table2Settings& s) {
   const io::ConfigSection g = config.section("grasp", "the gripper and the grasp planner (docs/CONVENTIONS.md §12)");
   grasp::GripperGeometry& gr = s.planner.gripper;
@@ -630,19 +631,19 @@ void read_grasp_section(const io::ConfigSection& config, Table2Settings& s) {
   s.planner.check.max_moment_arm = g.number("max_moment_arm", s.planner.check.max_moment_arm,
       "reject grasps whose contact axis passes farther than this from the completion's centre of mass, m "
       "(negative: no check)", -1.0, 1.0);
-  s.planner.delta_phi = g.number("delta_phi_deg", 5.0, "family step about a rotational axis, deg", 0.1, 90.0) * kPi / 180;
-  s.planner.delta_alpha = g.number("delta_alpha", s.planner.delta_alpha, "family step along an axis, m", 1e-4, 0.5);
+  s.planner.steps.delta_phi = g.number("delta_phi_deg", 5.0, "family step about a rotational axis, deg", 0.1, 90.0) * kPi / 180;
+  s.planner.steps.delta_alpha = g.number("delta_alpha", s.planner.steps.delta_alpha, "family step along an axis, m", 1e-4, 0.5);
   s.planner.sites = int(g.integer("sites", s.planner.sites, "approach sites in the seed slice of the shape "
                                   "(one δφ sector, the δα slab and the caps; all of a superquadric)", 1, 1000000));
   s.planner.closing_directions = int(g.integer("closing_directions", s.planner.closing_directions,
                                                "closing directions per approach over 180°", 1, 360));
   s.planner.depths = g.numbers("depths", s.planner.depths, "grasp centre depths below the approach site, m");
   if (s.planner.depths.empty()) g.fail("depths", "expected at least one depth");
-  s.search.delta_phi = s.planner.delta_phi;
-  s.search.delta_alpha = s.planner.delta_alpha;
-  s.search.delta_psi = g.number("delta_psi_deg", 5.0, "eq. 4 step of the arm angle, deg", 0.1, 90.0) * kPi / 180;
-  s.execution.friction = s.planner.check.friction;
-  s.execution.approach_sweep = s.planner.check.approach_sweep;
+  s.planner.steps.delta_psi = g.number("delta_psi_deg", 5.0, "arm-angle step of the IK filter and the eq. 4 search, deg",
+                                       0.1, 90.0) * kPi / 180;
+  // The real contacts follow the planned rules; the pivot lever is the truth's own (execution.max_moment_arm).
+  s.execution.contact.friction = s.planner.check.friction;
+  s.execution.contact.approach_sweep = s.planner.check.approach_sweep;
 }
 
 /// The sections `execution` (calibration noise, the pivot lever, the noise sweep) and `physics`
@@ -652,7 +653,7 @@ void read_execution_sections(const io::ConfigSection& config, Table2Settings& s)
   s.execution.sigma_translation = x.number("sigma_translation", s.execution.sigma_translation,
                                            "calibration error, per axis, m", 0.0, 1.0);
   s.execution.sigma_rotation = x.number("sigma_rotation_deg", 2.0, "calibration error about a random axis, deg", 0.0, 90.0) * kPi / 180;
-  s.execution.max_moment_arm = x.number("max_moment_arm", s.execution.max_moment_arm,
+  s.execution.contact.max_moment_arm = x.number("max_moment_arm", s.execution.contact.max_moment_arm,
                                         "gravity's lever about the contact axis before the object pivots out, m", 0.0, 1.0);
   // The physics judge's parameters are fixed from physical values and the known-answer tests
   // (physics::PhysicsOptions); these keys exist for sensitivity studies, not for tuning Table II.

@@ -115,7 +115,7 @@ grasp::GraspFamily family_of(const GraspOptions& options, const PlacedMesh& plac
 std::optional<Json> best_grasp(const grasp::GraspPlanner& planner, const grasp::ArmReach& arm,
                                const grasp::GraspFamily& family, const grasp::GraspPlan& plan, RandomStream& rng) {
   const grasp::SearchOptions search;
-  const auto start = grasp::random_start(plan, arm, search, rng);
+  const auto start = grasp::random_start(plan, arm, planner.options().steps, rng);
   if (!start) return std::nullopt;
   const grasp::SearchResult r = grasp::optimize_manipulability(
       planner, family, plan.seeds.at(std::size_t(start->grasp.family)), start->grasp, start->solution, search);

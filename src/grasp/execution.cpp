@@ -56,7 +56,7 @@ Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const 
   Execution e;
   const Jaws j = close_jaws(planned, truth, gripper, error);
   // 1. Open and approach: any contact before the jaws close is premature.
-  switch (swept_gripper_collision(gripper, j.world_T_tcp, j.opening, options.approach_sweep, &truth, obstacles)) {
+  switch (swept_gripper_collision(gripper, j.world_T_tcp, j.opening, options.contact.approach_sweep, &truth, obstacles)) {
     case Verdict::collision_object: e.failure = "contact while approaching the object"; return e;
     case Verdict::collision_table: e.failure = "contact while approaching the table"; return e;
     case Verdict::collision_clutter: e.failure = "contact while approaching clutter"; return e;
@@ -69,14 +69,14 @@ Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const 
   }
   e.width = j.plus->t - j.minus->t;
   // 3. Friction: both contact normals within the cone about the closing line.
-  if (!within_cone(j.minus->normal, -j.closing, options.friction) || !within_cone(j.plus->normal, j.closing, options.friction)) {
+  if (!within_cone(j.minus->normal, -j.closing, options.contact.friction) || !within_cone(j.plus->normal, j.closing, options.contact.friction)) {
     e.failure = "contacts outside the friction cone";
     return e;
   }
   // 4. Lift: gravity's moment about the contact axis must not turn the object out of the jaws.
   const Vec3 p = j.centre + 0.5 * (j.minus->t + j.plus->t) * j.closing;
   e.moment_arm = gravity_lever(com, p, j.closing);
-  if (e.moment_arm > options.max_moment_arm) {
+  if (e.moment_arm > options.contact.max_moment_arm) {
     e.failure = "the object would pivot out";
     return e;
   }

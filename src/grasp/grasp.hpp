@@ -139,7 +139,8 @@ enum class Verdict {
 };
 const char* to_string(Verdict v);
 
-/// Parameters of the geometric checks.
+/// The contact and approach rules of a grasp: the planner's checks use them on the completion, the
+/// simulated execution (ExecutionOptions::contact) on the true object.
 struct CheckOptions {
   double friction = 0.5;           ///< Coulomb μ: cone half-angle atan(μ) = 26.6° (docs/CONVENTIONS.md §12)
   double approach_sweep = 0.10;    ///< m, the gripper approaches from this far back along the approach
@@ -184,8 +185,9 @@ struct ArmReach {
   };
   /// The solution at arm angle ψ on (variant, branch), if within the joint limits.
   std::optional<Solution> solve(const Grasp& grasp, int variant, int branch, double psi) const;
-  /// Whether any variant and branch has a feasible arm angle.
-  bool reachable(const Grasp& grasp) const;
+  /// Whether any variant and branch has a feasible arm angle on the lattice k·`delta_psi` (rad) the
+  /// eq. 4 search moves on (FamilySteps::delta_psi).
+  bool reachable(const Grasp& grasp, double delta_psi) const;
   /// Every (variant, branch, interval) with a feasible arm angle.
   struct Feasible {
     int variant = 0, branch = 0;
@@ -207,12 +209,20 @@ struct GraspFamily {
   double alpha_max = 0.0;
 };
 
+/// The lattice grasps move on (the paper §IV, eq. 4): a family's members k·δφ about and k·δα along
+/// its axis, and the arm angle's k·δψ. One home for the planner's families, the arm's IK filter and
+/// the eq. 4 search, which must move on the same lattice.
+struct FamilySteps {
+  double delta_phi = 5.0 * kPi / 180.0;  ///< rad, family step about a rotational axis. Default 5°.
+  double delta_alpha = 0.01;             ///< m, family step along an axis. Default 10 mm.
+  double delta_psi = 5.0 * kPi / 180.0;  ///< rad, arm-angle step of the IK filter and the search. Default 5°.
+};
+
 /// Parameters of the planner; defaults are the project's (docs/CONVENTIONS.md §12).
 struct PlannerOptions {
   GripperGeometry gripper;
   CheckOptions check;
-  double delta_phi = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad, family step about a rotational axis
-  double delta_alpha = 0.01;          ///< m, family step along an axis
+  FamilySteps steps;
   /// Approach sites: area-weighted surface samples kept in the seed slice (one δφ sector of a
   /// rotational shape; the δα slab at mid-extent and the end caps of a linear one; all of a shape
   /// without a family). Samples are drawn in batches until this many lie in the slice (at most
@@ -287,11 +297,9 @@ class GraspPlanner {
 // ---------------------------------------------------------------------------------------------
 // The paper's eq. 4 manipulability search (manipulability_search.cpp)
 
-/// Steps of the search over (φ, α, θ); θ is the signed arm angle ψ (docs/CONVENTIONS.md §3).
+/// Bounds of the search over (φ, α, θ); θ is the signed arm angle ψ (docs/CONVENTIONS.md §3). Its
+/// steps are the planner's (PlannerOptions::steps).
 struct SearchOptions {
-  double delta_phi = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad
-  double delta_alpha = 0.01;                                 ///< m
-  double delta_psi = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad
   int max_moves = 500;  ///< safety bound; the search stops earlier when no neighbour improves
 };
 
@@ -322,7 +330,8 @@ struct SearchStart {
   Grasp grasp;
   ArmReach::Solution solution;
 };
-std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& arm, const SearchOptions& options,
+/// \param steps the planner's lattice (its δψ).
+std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& arm, const FamilySteps& steps,
                                         RandomStream& rng);
 
 // ---------------------------------------------------------------------------------------------
@@ -330,11 +339,11 @@ std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& a
 
 /// Calibration noise and success rules of a simulated grasp execution (docs/CONVENTIONS.md §12).
 struct ExecutionOptions {
-  double sigma_translation = 0.005;                              ///< m, per axis
-  double sigma_rotation = 2.0 * 3.14159265358979323846 / 180.0;  ///< rad, about a random axis
-  double max_moment_arm = 0.015;  ///< m, gravity's lever about the contact axis before the object pivots out
-  double friction = 0.5;          ///< μ of the real contacts
-  double approach_sweep = 0.10;   ///< m, approach distance, as planned
+  double sigma_translation = 0.005;                ///< m, per axis
+  double sigma_rotation = 2.0 * kPi / 180.0;       ///< rad, about a random axis
+  /// The real contacts' rules: μ and the approach as planned; max_moment_arm is gravity's lever
+  /// about the contact axis before the object pivots out (m).
+  CheckOptions contact;
 };
 
 /// Outcome of one simulated execution.
@@ -342,7 +351,7 @@ struct Execution {
   bool success = false;
   /// Empty on success, else one of: "contact while approaching the object|table|clutter",
   /// "a finger missed the object", "contacts outside the friction cone",
-  /// "the object would pivot out" (gravity's lever over ExecutionOptions::max_moment_arm).
+  /// "the object would pivot out" (gravity's lever over ExecutionOptions::contact.max_moment_arm).
   std::string failure;
   double width = 0.0;        ///< m, between the real contacts (0 if none)
   double moment_arm = 0.0;   ///< m

@@ -37,7 +37,7 @@ using NeighbourMembers = std::map<std::pair<int, int>, std::optional<Grasp>>;
 /// once without the IK test (nullopt where invalid); φ moves only on rotational families, α on
 /// rotational and linear ones, so the other neighbours are left out.
 NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,
-                                   const Grasp& current, const SearchOptions& options);
+                                   const Grasp& current, const FamilySteps& steps);
 
 /// \brief The move to the neighbour of highest manipulability among the valid members' ψ − δψ, ψ,
 /// ψ + δψ (the current one's ψ aside: 26 neighbours at most), solved on the current solution's
@@ -46,7 +46,7 @@ NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamil
 /// stops). Each solve is counted in `evaluations`.
 std::optional<std::pair<Grasp, ArmReach::Solution>> best_move(const ArmReach& arm, const NeighbourMembers& grasps,
                                                               const ArmReach::Solution& current,
-                                                              const SearchOptions& options, double& best,
+                                                              const FamilySteps& steps, double& best,
                                                               int& evaluations);
 
 }  // namespace symgrasp::grasp

@@ -13,7 +13,7 @@ double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
 }  // namespace
 
 NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,
-                                   const Grasp& current, const SearchOptions& options) {
+                                   const Grasp& current, const FamilySteps& steps) {
   const bool move_phi = family.kind == GraspFamily::Kind::rotational;
   const bool move_alpha = family.kind != GraspFamily::Kind::none;
   NeighbourMembers grasps;
@@ -25,8 +25,8 @@ NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamil
         continue;
       }
       Grasp g;
-      const Verdict v = planner.member(seed, family, current.phi + dp * options.delta_phi,
-                                       current.alpha + da * options.delta_alpha, g, false);
+      const Verdict v = planner.member(seed, family, current.phi + dp * steps.delta_phi,
+                                       current.alpha + da * steps.delta_alpha, g, false);
       grasps[{dp, da}] = v == Verdict::ok ? std::optional<Grasp>(g) : std::nullopt;
     }
   return grasps;
@@ -34,7 +34,7 @@ NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamil
 
 std::optional<std::pair<Grasp, ArmReach::Solution>> best_move(const ArmReach& arm, const NeighbourMembers& grasps,
                                                               const ArmReach::Solution& current,
-                                                              const SearchOptions& options, double& best,
+                                                              const FamilySteps& steps, double& best,
                                                               int& evaluations) {
   std::optional<std::pair<Grasp, ArmReach::Solution>> move;
   for (const auto& [key, g] : grasps) {
@@ -42,7 +42,7 @@ std::optional<std::pair<Grasp, ArmReach::Solution>> best_move(const ArmReach& ar
     for (int ds = -1; ds <= 1; ++ds) {
       if (!key.first && !key.second && !ds) continue;
       ++evaluations;
-      const auto s = arm.solve(*g, current.variant, current.branch, wrap_angle(current.psi + ds * options.delta_psi));
+      const auto s = arm.solve(*g, current.variant, current.branch, wrap_angle(current.psi + ds * steps.delta_psi));
       if (s && s->manipulability > best + 1e-12) {
         best = s->manipulability;
         move = std::make_pair(*g, *s);
@@ -62,9 +62,9 @@ SearchResult optimize_manipulability(const GraspPlanner& planner, const GraspFam
   r.solution = start_solution;
   r.manipulability_initial = r.manipulability_final = start_solution.manipulability;
   for (; r.moves < options.max_moves;) {
-    const NeighbourMembers grasps = neighbour_members(planner, family, seed, r.grasp, options);
+    const NeighbourMembers grasps = neighbour_members(planner, family, seed, r.grasp, planner.options().steps);
     double best = r.manipulability_final;
-    const auto move = best_move(arm, grasps, r.solution, options, best, r.evaluations);
+    const auto move = best_move(arm, grasps, r.solution, planner.options().steps, best, r.evaluations);
     if (!move) break;
     r.grasp = move->first;
     r.solution = move->second;
@@ -74,7 +74,7 @@ SearchResult optimize_manipulability(const GraspPlanner& planner, const GraspFam
   return r;
 }
 
-std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& arm, const SearchOptions& options,
+std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& arm, const FamilySteps& steps,
                                         RandomStream& rng) {
   if (plan.grasps.empty()) return std::nullopt;
   const Grasp& g = plan.grasps[rng.uniform_int(plan.grasps.size())];
@@ -84,9 +84,9 @@ std::optional<SearchStart> random_start(const GraspPlan& plan, const ArmReach& a
   for (std::size_t k = 0; k < feasible.size(); ++k) {
     const auto& f = feasible[(first + k) % feasible.size()];
     // ψ on the search's lattice inside the interval (its middle when the interval is narrower).
-    const long lo = long(std::ceil(f.interval.lo / options.delta_psi - 1e-9));
-    const long hi = long(std::floor(f.interval.hi / options.delta_psi + 1e-9));
-    const double psi = hi >= lo ? double(lo + long(rng.uniform_int(std::uint64_t(hi - lo + 1)))) * options.delta_psi
+    const long lo = long(std::ceil(f.interval.lo / steps.delta_psi - 1e-9));
+    const long hi = long(std::floor(f.interval.hi / steps.delta_psi + 1e-9));
+    const double psi = hi >= lo ? double(lo + long(rng.uniform_int(std::uint64_t(hi - lo + 1)))) * steps.delta_psi
                                 : 0.5 * (f.interval.lo + f.interval.hi);
     if (const auto s = arm.solve(g, f.variant, f.branch, psi)) return SearchStart{g, *s};
   }

@@ -101,10 +101,10 @@ struct SeedContext {
 /// the δα slab at mid-extent and the end caps of a linear one, anywhere without a family.
 bool in_seed_slice(const Site& site, const SeedContext& c) {
   if (c.rotational)
-    return c.frame.radius_of(site.point) < 0.005 || std::abs(c.frame.phi_of(site.point - c.frame.o)) < 0.5 * c.o.delta_phi;
+    return c.frame.radius_of(site.point) < 0.005 || std::abs(c.frame.phi_of(site.point - c.frame.o)) < 0.5 * c.o.steps.delta_phi;
   if (c.linear) {
     const double a = (site.point - c.frame.o).dot(c.frame.u);
-    return std::abs(a - c.alpha_mid) < 0.5 * c.o.delta_alpha || std::abs(site.normal.dot(c.frame.u)) > c.cap_cos;
+    return std::abs(a - c.alpha_mid) < 0.5 * c.o.steps.delta_alpha || std::abs(site.normal.dot(c.frame.u)) > c.cap_cos;
   }
   return true;
 }
@@ -190,7 +190,7 @@ Verdict check_seed(Grasp& g, const SeedContext& c) {
   Verdict v = geometric(g);
   if (v == Verdict::ok && (c.rotational || c.linear)) {
     if (move_to_reference(g, c)) v = geometric(g);
-  } else if (v == Verdict::ok && c.arm && !c.arm->reachable(g)) {
+  } else if (v == Verdict::ok && c.arm && !c.arm->reachable(g, c.o.steps.delta_psi)) {
     v = Verdict::no_ik;
   }
   return v;
@@ -215,7 +215,7 @@ GraspPlanner::GraspPlanner(const Mesh& completed, Obstacles obstacles, PlannerOp
 Verdict GraspPlanner::check(Grasp& g, bool with_ik) const {
   const Verdict v = check_grasp(g, object_, obstacles_, options_.gripper, options_.check, &centre_of_mass_);
   if (v != Verdict::ok) return v;
-  if (with_ik && arm_ && !arm_->reachable(g)) return Verdict::no_ik;
+  if (with_ik && arm_ && !arm_->reachable(g, options_.steps.delta_psi)) return Verdict::no_ik;
   return Verdict::ok;
 }
 
@@ -240,15 +240,15 @@ std::vector<std::pair<double, double>> family_members(const Grasp& seed, const G
                                                       const PlannerOptions& o) {
   std::vector<std::pair<double, double>> members;  // (φ, α)
   if (family.kind == GraspFamily::Kind::rotational) {
-    const int around = int(std::lround(2.0 * kPi / o.delta_phi));
-    for (int k = 0; k < around; ++k) members.emplace_back(k * o.delta_phi, 0.0);
+    const int around = int(std::lround(2.0 * kPi / o.steps.delta_phi));
+    for (int k = 0; k < around; ++k) members.emplace_back(k * o.steps.delta_phi, 0.0);
   } else if (std::abs(seed.approach.dot(family.axis.direction.normalized())) >= std::cos(30.0 * kPi / 180.0)) {
     members.emplace_back(0.0, 0.0);  // an end-cap grasp: moving along the axis leaves the cap
   } else {
     const double alpha_mid = 0.5 * (family.alpha_min + family.alpha_max);
-    const int lo = int(std::ceil((family.alpha_min - alpha_mid) / o.delta_alpha - 1e-9));
-    const int hi = int(std::floor((family.alpha_max - alpha_mid) / o.delta_alpha + 1e-9));
-    for (int k = lo; k <= hi; ++k) members.emplace_back(0.0, k * o.delta_alpha);
+    const int lo = int(std::ceil((family.alpha_min - alpha_mid) / o.steps.delta_alpha - 1e-9));
+    const int hi = int(std::floor((family.alpha_max - alpha_mid) / o.steps.delta_alpha + 1e-9));
+    for (int k = lo; k <= hi; ++k) members.emplace_back(0.0, k * o.steps.delta_alpha);
   }
   return members;
 }

@@ -5,10 +5,6 @@
 
 namespace symgrasp::grasp {
 
-namespace {
-constexpr double kPsiStep = 5.0 * kPi / 180.0;  // the eq. 4 search's lattice (SearchOptions::delta_psi)
-}
-
 std::array<Pose, 2> ArmReach::base_T_tcp(const Grasp& grasp) const {
   const Pose base_T_world = world_T_base.inverse();
   const Pose planned = base_T_world * grasp.world_T_tcp();
@@ -31,7 +27,7 @@ std::optional<ArmReach::Solution> ArmReach::solve(const Grasp& grasp, int varian
   return out;
 }
 
-bool ArmReach::reachable(const Grasp& grasp) const {
+bool ArmReach::reachable(const Grasp& grasp, double delta_psi) const {
   const auto poses = base_T_tcp(grasp);
   if (!lwa3.reachable(poses[0])) return false;  // the wrist centre is the same for both variants
   // Reachable when a feasible arm-angle interval holds a point of the δψ lattice the eq. 4 search
@@ -39,7 +35,7 @@ bool ArmReach::reachable(const Grasp& grasp) const {
   for (int variant = 0; variant < 2; ++variant)
     for (int branch = 0; branch < arm::kBranches; ++branch)
       for (const arm::AngleInterval& i : lwa3.feasible_arm_angles(poses[std::size_t(variant)], branch)) {
-        const double psi = std::ceil(i.lo / kPsiStep - 1e-9) * kPsiStep;
+        const double psi = std::ceil(i.lo / delta_psi - 1e-9) * delta_psi;
         if (psi <= i.hi + 1e-9 && lwa3.inverse(poses[std::size_t(variant)], std::min(psi, i.hi), branch)) return true;
       }
   return false;

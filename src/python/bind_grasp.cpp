@@ -95,11 +95,11 @@ py::tuple plan_grasps(const PyCompletion& completion, const std::string& locatio
     plan = app::plan_on_completion(planner, *c, rng);
     for (const auto& g : plan.grasps) {
       PyGrasp p{g, std::nullopt};
-      if (arm) p.arm = reach_ptr, p.delta_psi = so.delta_psi;
+      if (arm) p.arm = reach_ptr, p.delta_psi = options.steps.delta_psi;
       grasps->push_back(std::move(p));
     }
     if (arm && search) {
-      if (const auto start = grasp::random_start(plan, reach, so, rng)) {
+      if (const auto start = grasp::random_start(plan, reach, options.steps, rng)) {
         const grasp::SearchResult r = grasp::optimize_manipulability(
             planner, c->family, plan.seeds.at(std::size_t(start->grasp.family)), start->grasp, start->solution, so);
         best = PyGrasp{r.grasp, r.solution, r.manipulability_initial, r.moves};

@@ -2,6 +2,8 @@
 // blocked arc computed in closed form, IK filtering, and the eq. 4 search against brute force.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -96,7 +98,7 @@ TEST(Planner, ClutterBoxRemovesTheBlockedArcOfPhi) {
   int blocked = 0, mismatches = 0;
   const int steps = 72;
   for (int k = 0; k < steps; ++k) {
-    const double phi = k * options.delta_phi;
+    const double phi = k * options.steps.delta_phi;
     Grasp g;
     const Verdict v = planner.member(seed, family, phi, 0.0, g);
     ASSERT_TRUE(v == Verdict::ok || v == Verdict::collision_clutter) << to_string(v) << " at φ = " << phi / kDeg;
@@ -105,9 +107,9 @@ TEST(Planner, ClutterBoxRemovesTheBlockedArcOfPhi) {
     if ((v == Verdict::collision_clutter) != expected) {
       ++mismatches;
       // Only where the analytic arc ends: a neighbour within δφ has the other answer.
-      const bool before = analytically_blocked(phi - options.delta_phi, opening, options.gripper,
+      const bool before = analytically_blocked(phi - options.steps.delta_phi, opening, options.gripper,
                                                options.check.approach_sweep, obstacle);
-      const bool after = analytically_blocked(phi + options.delta_phi, opening, options.gripper,
+      const bool after = analytically_blocked(phi + options.steps.delta_phi, opening, options.gripper,
                                               options.check.approach_sweep, obstacle);
       EXPECT_TRUE(before != expected || after != expected) << "mismatch inside the arc at φ = " << phi / kDeg;
     }
@@ -128,12 +130,44 @@ TEST(Planner, ArmFiltersUnreachableGrasps) {
     if (xy.x() < 1.0) {
       EXPECT_FALSE(plan.grasps.empty());
       EXPECT_GT(plan.rejected[std::size_t(Verdict::no_ik)], 0u);
-      for (const Grasp& g : plan.grasps) EXPECT_TRUE(arm.reachable(g));
+      for (const Grasp& g : plan.grasps) EXPECT_TRUE(arm.reachable(g, PlannerOptions{}.steps.delta_psi));
     } else {
       EXPECT_TRUE(plan.grasps.empty());
       EXPECT_GT(plan.rejected[std::size_t(Verdict::no_ik)], 0u);
     }
   }
+}
+
+// The IK filter moves on the configured arm-angle lattice: a grasp is reachable at step δψ exactly
+// when some pose variant and IK branch has a solution at a multiple of δψ (brute force over the
+// lattice), and a planner configured with that step keeps only such grasps.
+TEST(Planner, ArmFilterUsesTheConfiguredArmAngleLattice) {
+  const double R = 0.03, H = 0.12;
+  const ArmReach arm;
+  PlannerOptions coarse;
+  coarse.steps.delta_psi = 40.0 * kPi / 180.0;
+  const GraspPlanner unfiltered(cylinder(R, H, 0.35, 0.0), Obstacles{}, coarse, nullptr);
+  const GraspPlanner filtered(cylinder(R, H, 0.35, 0.0), Obstacles{}, coarse, &arm);
+  auto rng = stream("lattice");
+  const GraspPlan all = unfiltered.plan(vertical_family(0.35, 0.0, H), rng);
+  ASSERT_FALSE(all.grasps.empty());
+  auto on_lattice = [&](const Grasp& g, double step) {
+    const int n = int(std::lround(2.0 * kPi / step));
+    for (int variant = 0; variant < 2; ++variant)
+      for (int branch = 0; branch < arm::kBranches; ++branch)
+        for (int k = -n; k <= n; ++k)
+          if (std::abs(k * step) <= kPi + 1e-9 && arm.solve(g, variant, branch, k * step)) return true;
+    return false;
+  };
+  int differ = 0;
+  for (const Grasp& g : all.grasps) {
+    EXPECT_EQ(arm.reachable(g, coarse.steps.delta_psi), on_lattice(g, coarse.steps.delta_psi));
+    differ += arm.reachable(g, coarse.steps.delta_psi) != arm.reachable(g, PlannerOptions{}.steps.delta_psi);
+  }
+  auto rng2 = stream("lattice");
+  const GraspPlan kept = filtered.plan(vertical_family(0.35, 0.0, H), rng2);
+  for (const Grasp& g : kept.grasps) EXPECT_TRUE(arm.reachable(g, coarse.steps.delta_psi));
+  std::printf("%zu grasps, %d reachable at one step and not the other (40° vs 5°)\n", all.grasps.size(), differ);
 }
 
 TEST(Planner, SuperquadricCandidatesAreTensAlongPrincipalAxes) {
@@ -163,7 +197,7 @@ TEST(PlannerSteps, FamilyMembersCoverTheTurnOrTheExtent) {
   const auto turn = family_members(side, vertical_family(0, 0, 0.12), o);
   ASSERT_EQ(turn.size(), 72u);
   for (std::size_t k = 0; k < turn.size(); ++k) {
-    EXPECT_EQ(turn[k].first, double(k) * o.delta_phi);
+    EXPECT_EQ(turn[k].first, double(k) * o.steps.delta_phi);
     EXPECT_EQ(turn[k].second, 0.0);
   }
   GraspFamily prism = vertical_family(0, 0, 0.12);
@@ -196,7 +230,7 @@ TEST(ManipulabilitySearchSteps, BestMoveIsTheBestOfTheNeighbours) {
   const GraspPlanner planner(cylinder(R, H, x, y), Obstacles{}, PlannerOptions{}, &arm);
   const GraspFamily family = vertical_family(x, y, H);
   const Grasp seed = side_grasp(x, y, 0.06, Vec3::UnitY());
-  const SearchOptions options;
+  const FamilySteps options;  // the planner's default lattice
   int moves_checked = 0;
   for (int k = 0; k < 72; k += 9) {
     Grasp g;
@@ -258,7 +292,7 @@ TEST(ManipulabilitySearch, EndsAtLatticeMaximaAndFindsTheBruteForceMaximum) {
   const GraspPlanner planner(cylinder(R, H, x, y), Obstacles{}, PlannerOptions{}, &arm);
   const GraspFamily family = vertical_family(x, y, H);
   const Grasp seed = side_grasp(x, y, 0.06, Vec3::UnitY());
-  const SearchOptions options;
+  const FamilySteps options;  // the planner's default lattice
   const int variant = 0;
   int branch = -1;
   // w on the lattice: φ index k in [0, 72), α index a in [-7, 7], ψ index p in [-36, 36).
@@ -291,7 +325,7 @@ TEST(ManipulabilitySearch, EndsAtLatticeMaximaAndFindsTheBruteForceMaximum) {
     std::optional<ArmReach::Solution> s;
     for (int p = -36; p < 36 && !s; ++p) s = arm.solve(g, variant, branch, p * options.delta_psi);
     if (!s) continue;
-    const SearchResult r = optimize_manipulability(planner, family, seed, g, *s, options);
+    const SearchResult r = optimize_manipulability(planner, family, seed, g, *s, SearchOptions{});
     ++searches;
     EXPECT_GE(r.manipulability_final, r.manipulability_initial);
     const auto end = index(r.grasp, r.solution.psi);
