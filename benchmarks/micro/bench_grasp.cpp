@@ -17,7 +17,7 @@ Mesh can_at_c3() {
 
 grasp::GraspFamily can_family() {
   grasp::GraspFamily f;
-  f.kind = grasp::GraspFamily::Kind::rotational;
+  f.kind = grasp::GraspFamily::Kind::kRotational;
   f.axis = Line{Vec3(0.35, 0.0, 0.0), Vec3::UnitZ()};
   f.alpha_min = 0.0;
   f.alpha_max = 0.12;

@@ -325,7 +325,7 @@ std::vector<TrialRecord> table2_cell(ExperimentContext& ctx, const Table2Setting
   set_plan_columns(base, plan);
 
   const Mesh truth_mesh = transformed(target.mesh.mesh, scene.objects[0].world_T_object);  // for the figures
-  const std::size_t before_ik = plan.grasps.size() + plan.rejected[std::size_t(grasp::Verdict::no_ik)];
+  const std::size_t before_ik = plan.grasps.size() + plan.rejected[std::size_t(grasp::Verdict::kNoIk)];
   std::vector<std::pair<Mesh, Pose>> true_clutter;
   for (std::size_t i = 1; i < scene.objects.size(); ++i)
     true_clutter.emplace_back(scene.objects[i].mesh, scene.objects[i].world_T_object);

@@ -102,9 +102,9 @@ PlacedMesh place_mesh(const GraspOptions& options) {
 
 /// The grasp family --family and --axis-point / --axis-direction (object frame) give, in the world.
 grasp::GraspFamily family_of(const GraspOptions& options, const PlacedMesh& placed) {
-  const grasp::GraspFamily::Kind kind = options.family == "rotational" ? grasp::GraspFamily::Kind::rotational
-                                        : options.family == "linear"   ? grasp::GraspFamily::Kind::linear
-                                                                       : grasp::GraspFamily::Kind::none;
+  const grasp::GraspFamily::Kind kind = options.family == "rotational" ? grasp::GraspFamily::Kind::kRotational
+                                        : options.family == "linear"   ? grasp::GraspFamily::Kind::kLinear
+                                                                       : grasp::GraspFamily::Kind::kNone;
   const Line axis{placed.world_T_object * options.axis_point,
                   (placed.world_T_object.linear() * options.axis_direction).normalized()};
   return family_on_mesh(kind, axis, placed.mesh);

@@ -57,9 +57,9 @@ Execution execute_grasp(const Grasp& planned, const CollisionMesh& truth, const 
   const Jaws j = close_jaws(planned, truth, gripper, error);
   // 1. Open and approach: any contact before the jaws close is premature.
   switch (swept_gripper_collision(gripper, j.world_T_tcp, j.opening, options.contact.approach_sweep, &truth, obstacles)) {
-    case Verdict::collision_object: e.failure = "contact while approaching the object"; return e;
-    case Verdict::collision_table: e.failure = "contact while approaching the table"; return e;
-    case Verdict::collision_clutter: e.failure = "contact while approaching clutter"; return e;
+    case Verdict::kCollisionObject: e.failure = "contact while approaching the object"; return e;
+    case Verdict::kCollisionTable: e.failure = "contact while approaching the table"; return e;
+    case Verdict::kCollisionClutter: e.failure = "contact while approaching clutter"; return e;
     default: break;
   }
   // 2. Close: each jaw stops at the first material it meets on the closing line.

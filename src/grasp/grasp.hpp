@@ -123,21 +123,25 @@ struct Grasp {
   Pose world_T_tcp() const;
 };
 
-/// Why a candidate was rejected (or `ok`).
+/// Why a candidate was rejected (or `kOk`); `kCount` counts the verdicts (arrays indexed by them).
 enum class Verdict {
-  ok,
-  no_contact,        ///< the closing line leaves the object on one side within the stroke
-  centre_outside,    ///< the grasp centre is not inside the object's material
-  too_wide,          ///< width over the maximum aperture
-  friction,          ///< a contact normal outside the friction cone about the closing line
-  pivot,             ///< gravity's lever about the contact axis over CheckOptions::max_moment_arm
-  blocked_stroke,    ///< more material between the contacts and the open jaws
-  collision_object,  ///< the swept gripper hits the object itself
-  collision_table,
-  collision_clutter,
-  no_ik,             ///< no arm configuration within the joint limits
+  kOk,
+  kNoContact,         ///< the closing line leaves the object on one side within the stroke
+  kCentreOutside,     ///< the grasp centre is not inside the object's material
+  kTooWide,           ///< width over the maximum aperture
+  kFriction,          ///< a contact normal outside the friction cone about the closing line
+  kPivot,             ///< gravity's lever about the contact axis over CheckOptions::max_moment_arm
+  kBlockedStroke,     ///< more material between the contacts and the open jaws
+  kCollisionObject,   ///< the swept gripper hits the object itself
+  kCollisionTable,
+  kCollisionClutter,
+  kNoIk,              ///< no arm configuration within the joint limits
+  kCount
 };
+/// "ok", "no_contact", ... (the names in results tables); "unknown" for kCount.
 const char* to_string(Verdict v);
+/// False (and `v` untouched) for a name that is no verdict.
+bool StringToVerdict(const std::string& name, Verdict* v);
 
 /// The contact and approach rules of a grasp: the planner's checks use them on the completion, the
 /// simulated execution (ExecutionOptions::contact) on the true object.
@@ -202,8 +206,8 @@ struct ArmReach {
 /// The symmetry a completion offers for sweeping grasps: none (a superquadric), rotation φ about
 /// an axis, or translation α along one (the paper §IV, docs/CONVENTIONS.md §12).
 struct GraspFamily {
-  enum class Kind { none, rotational, linear };
-  Kind kind = Kind::none;
+  enum class Kind { kNone, kRotational, kLinear };
+  Kind kind = Kind::kNone;
   Line axis;                       ///< world frame; direction unit
   double alpha_min = 0.0;          ///< m, extent of the completed shape along the axis (from axis.point)
   double alpha_max = 0.0;
@@ -246,7 +250,7 @@ struct GraspPlan {
   std::vector<Grasp> grasps;
   std::vector<Grasp> seeds;                 ///< valid seed grasps (family representatives)
   std::size_t candidates = 0;               ///< every candidate checked (seeds and family members)
-  std::array<std::size_t, 11> rejected{};   ///< per Verdict (index by int(Verdict))
+  std::array<std::size_t, std::size_t(Verdict::kCount)> rejected{};  ///< per Verdict (index by int(Verdict))
   double plan_ms = 0.0;
 };
 

@@ -3,25 +3,37 @@
 #include <cmath>
 
 #include "grasp/grasp.hpp"
+
+#include <string>
 #include "grasp/grasp_internal.hpp"
 
 namespace symgrasp::grasp {
 
 const char* to_string(Verdict v) {
   switch (v) {
-    case Verdict::ok: return "ok";
-    case Verdict::no_contact: return "no_contact";
-    case Verdict::centre_outside: return "centre_outside";
-    case Verdict::too_wide: return "too_wide";
-    case Verdict::friction: return "friction";
-    case Verdict::pivot: return "pivot";
-    case Verdict::blocked_stroke: return "blocked_stroke";
-    case Verdict::collision_object: return "collision_object";
-    case Verdict::collision_table: return "collision_table";
-    case Verdict::collision_clutter: return "collision_clutter";
-    case Verdict::no_ik: return "no_ik";
+    case Verdict::kOk: return "ok";
+    case Verdict::kNoContact: return "no_contact";
+    case Verdict::kCentreOutside: return "centre_outside";
+    case Verdict::kTooWide: return "too_wide";
+    case Verdict::kFriction: return "friction";
+    case Verdict::kPivot: return "pivot";
+    case Verdict::kBlockedStroke: return "blocked_stroke";
+    case Verdict::kCollisionObject: return "collision_object";
+    case Verdict::kCollisionTable: return "collision_table";
+    case Verdict::kCollisionClutter: return "collision_clutter";
+    case Verdict::kNoIk: return "no_ik";
+    case Verdict::kCount: break;
   }
-  return "?";
+  return "unknown";
+}
+
+bool StringToVerdict(const std::string& name, Verdict* v) {
+  for (std::size_t i = 0; i < std::size_t(Verdict::kCount); ++i)
+    if (name == to_string(Verdict(i))) {
+      *v = Verdict(i);
+      return true;
+    }
+  return false;
 }
 
 bool box_below_table(const OrientedBox& box, const Obstacles& obstacles) {
@@ -36,14 +48,14 @@ Verdict swept_gripper_collision(const GripperGeometry& gripper, const Pose& worl
                                 const CollisionMesh* object, const Obstacles& obstacles) {
   const auto boxes = gripper_boxes(gripper, world_T_tcp, opening, sweep);
   for (const auto& b : boxes)
-    if (box_below_table(b, obstacles)) return Verdict::collision_table;
+    if (box_below_table(b, obstacles)) return Verdict::kCollisionTable;
   if (object)
     for (const auto& b : boxes)
-      if (object->intersects(b)) return Verdict::collision_object;
+      if (object->intersects(b)) return Verdict::kCollisionObject;
   for (const CollisionMesh* c : obstacles.clutter)
     for (const auto& b : boxes)
-      if (c->intersects(b)) return Verdict::collision_clutter;
-  return Verdict::ok;
+      if (c->intersects(b)) return Verdict::kCollisionClutter;
+  return Verdict::kOk;
 }
 
 bool within_cone(const Vec3& normal, const Vec3& axis, double friction) {
@@ -62,29 +74,29 @@ Verdict check_grasp(Grasp& g, const CollisionMesh& object, const Obstacles& obst
   // The line starts outside the object: crossings before the centre alternate entry / exit.
   std::size_t before = 0;
   while (before < hits.size() && hits[before].t < 0.0) ++before;
-  if (before == 0 || before == hits.size()) return Verdict::no_contact;
-  if (before % 2 == 0) return Verdict::centre_outside;
+  if (before == 0 || before == hits.size()) return Verdict::kNoContact;
+  if (before % 2 == 0) return Verdict::kCentreOutside;
   const LineCrossing& entry = hits[before - 1];
   const LineCrossing& exit = hits[before];
-  if (entry.normal.dot(b) >= 0.0 || exit.normal.dot(b) <= 0.0) return Verdict::centre_outside;  // inconsistent mesh
+  if (entry.normal.dot(b) >= 0.0 || exit.normal.dot(b) <= 0.0) return Verdict::kCentreOutside;  // inconsistent mesh
   const double width = exit.t - entry.t;
-  if (width > gripper.max_aperture) return Verdict::too_wide;
+  if (width > gripper.max_aperture) return Verdict::kTooWide;
   const double mid = 0.5 * (entry.t + exit.t);
   g.centre += mid * b;
   g.width = width;
   g.contacts = {g.centre - 0.5 * width * b, g.centre + 0.5 * width * b};
   g.normals = {entry.normal, exit.normal};
   if (!within_cone(entry.normal, -b, options.friction) || !within_cone(exit.normal, b, options.friction))
-    return Verdict::friction;
+    return Verdict::kFriction;
   if (centre_of_mass && options.max_moment_arm >= 0.0 &&
       gravity_lever(*centre_of_mass, g.centre, b) > options.max_moment_arm)
-    return Verdict::pivot;
+    return Verdict::kPivot;
   g.opening = std::min(width + gripper.opening_margin, gripper.max_aperture);
   // Other material between a contact and its open jaw would be met first on closing.
   for (const LineCrossing& h : hits) {
     const double t = h.t - mid;
     const double a = std::abs(t);
-    if (a > 0.5 * width + 1e-9 && a < 0.5 * g.opening) return Verdict::blocked_stroke;
+    if (a > 0.5 * width + 1e-9 && a < 0.5 * g.opening) return Verdict::kBlockedStroke;
   }
   return swept_gripper_collision(gripper, g.world_T_tcp(), g.opening, options.approach_sweep, &object, obstacles);
 }

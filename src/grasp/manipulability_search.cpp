@@ -14,8 +14,8 @@ double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
 
 NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamily& family, const Grasp& seed,
                                    const Grasp& current, const FamilySteps& steps) {
-  const bool move_phi = family.kind == GraspFamily::Kind::rotational;
-  const bool move_alpha = family.kind != GraspFamily::Kind::none;
+  const bool move_phi = family.kind == GraspFamily::Kind::kRotational;
+  const bool move_alpha = family.kind != GraspFamily::Kind::kNone;
   NeighbourMembers grasps;
   for (int dp = -1; dp <= 1; ++dp)
     for (int da = -1; da <= 1; ++da) {
@@ -27,7 +27,7 @@ NeighbourMembers neighbour_members(const GraspPlanner& planner, const GraspFamil
       Grasp g;
       const Verdict v = planner.member(seed, family, current.phi + dp * steps.delta_phi,
                                        current.alpha + da * steps.delta_alpha, g, false);
-      grasps[{dp, da}] = v == Verdict::ok ? std::optional<Grasp>(g) : std::nullopt;
+      grasps[{dp, da}] = v == Verdict::kOk ? std::optional<Grasp>(g) : std::nullopt;
     }
   return grasps;
 }

@@ -84,7 +84,7 @@ struct SeedContext {
   SeedContext(const GraspFamily& f, const PlannerOptions& options, const CollisionMesh& object_mesh,
               const Obstacles& obstacles, const Vec3* com, const ArmReach* reach)
       : o(options), object(object_mesh), seed_obstacles(obstacles), centre_of_mass(com), arm(reach),
-        frame(f.axis), rotational(f.kind == GraspFamily::Kind::rotational), linear(f.kind == GraspFamily::Kind::linear),
+        frame(f.axis), rotational(f.kind == GraspFamily::Kind::kRotational), linear(f.kind == GraspFamily::Kind::kLinear),
         alpha_mid(0.5 * (f.alpha_min + f.alpha_max)), cap_cos(std::cos(30.0 * kPi / 180.0)) {}
   const PlannerOptions& o;
   const CollisionMesh& object;
@@ -188,10 +188,10 @@ Verdict check_seed(Grasp& g, const SeedContext& c) {
     return check_grasp(candidate, c.object, c.seed_obstacles, c.o.gripper, c.o.check, c.centre_of_mass);
   };
   Verdict v = geometric(g);
-  if (v == Verdict::ok && (c.rotational || c.linear)) {
+  if (v == Verdict::kOk && (c.rotational || c.linear)) {
     if (move_to_reference(g, c)) v = geometric(g);
-  } else if (v == Verdict::ok && c.arm && !c.arm->reachable(g, c.o.steps.delta_psi)) {
-    v = Verdict::no_ik;
+  } else if (v == Verdict::kOk && c.arm && !c.arm->reachable(g, c.o.steps.delta_psi)) {
+    v = Verdict::kNoIk;
   }
   return v;
 }
@@ -214,24 +214,24 @@ GraspPlanner::GraspPlanner(const Mesh& completed, Obstacles obstacles, PlannerOp
 
 Verdict GraspPlanner::check(Grasp& g, bool with_ik) const {
   const Verdict v = check_grasp(g, object_, obstacles_, options_.gripper, options_.check, &centre_of_mass_);
-  if (v != Verdict::ok) return v;
-  if (with_ik && arm_ && !arm_->reachable(g, options_.steps.delta_psi)) return Verdict::no_ik;
-  return Verdict::ok;
+  if (v != Verdict::kOk) return v;
+  if (with_ik && arm_ && !arm_->reachable(g, options_.steps.delta_psi)) return Verdict::kNoIk;
+  return Verdict::kOk;
 }
 
 Verdict GraspPlanner::member(const Grasp& seed, const GraspFamily& family, double phi, double alpha, Grasp& out,
                              bool with_ik) const {
-  if (family.kind == GraspFamily::Kind::none) {
+  if (family.kind == GraspFamily::Kind::kNone) {
     out = seed;
   } else {
-    out = transform_grasp(seed, AxisFrame(family.axis), family.kind == GraspFamily::Kind::rotational ? phi : 0.0, alpha);
+    out = transform_grasp(seed, AxisFrame(family.axis), family.kind == GraspFamily::Kind::kRotational ? phi : 0.0, alpha);
   }
   out.phi = phi;
   out.alpha = alpha;
-  if (family.kind != GraspFamily::Kind::none) {
+  if (family.kind != GraspFamily::Kind::kNone) {
     // Members stay on the completed shape's extent along the axis.
     const double along = (out.centre - family.axis.point).dot(family.axis.direction.normalized());
-    if (along < family.alpha_min || along > family.alpha_max) return Verdict::no_contact;
+    if (along < family.alpha_min || along > family.alpha_max) return Verdict::kNoContact;
   }
   return check(out, with_ik);
 }
@@ -239,7 +239,7 @@ Verdict GraspPlanner::member(const Grasp& seed, const GraspFamily& family, doubl
 std::vector<std::pair<double, double>> family_members(const Grasp& seed, const GraspFamily& family,
                                                       const PlannerOptions& o) {
   std::vector<std::pair<double, double>> members;  // (φ, α)
-  if (family.kind == GraspFamily::Kind::rotational) {
+  if (family.kind == GraspFamily::Kind::kRotational) {
     const int around = int(std::lround(2.0 * kPi / o.steps.delta_phi));
     for (int k = 0; k < around; ++k) members.emplace_back(k * o.steps.delta_phi, 0.0);
   } else if (std::abs(seed.approach.dot(family.axis.direction.normalized())) >= std::cos(30.0 * kPi / 180.0)) {
@@ -260,7 +260,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
   // slice's φ or α but not at other members, which are all checked against everything.
   Obstacles none;
   none.table = false;
-  const bool has_family = family.kind != GraspFamily::Kind::none;
+  const bool has_family = family.kind != GraspFamily::Kind::kNone;
   const SeedContext c(family, options_, object_, has_family ? none : obstacles_, &centre_of_mass_, arm_);
 
   // 1. Approach sites; 2. candidates at each; 3. the valid ones, deduplicated, are the seeds.
@@ -268,7 +268,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
     for (Grasp& g : site_candidates(site, c)) {
       ++plan.candidates;
       const Verdict v = check_seed(g, c);
-      if (v != Verdict::ok) {
+      if (v != Verdict::kOk) {
         ++plan.rejected[std::size_t(v)];
         continue;
       }
@@ -284,7 +284,7 @@ GraspPlan GraspPlanner::plan(const GraspFamily& family, RandomStream& rng) const
         Grasp g;
         ++plan.candidates;
         const Verdict v = member(seed, family, phi, alpha, g);
-        if (v != Verdict::ok) {
+        if (v != Verdict::kOk) {
           ++plan.rejected[std::size_t(v)];
           continue;
         }
@@ -316,7 +316,7 @@ GraspPlan GraspPlanner::plan_superquadric(const Pose& world_T_shape, const Vec3&
           g.centre = centre + h * half_extents[up_axis] * up;
           ++plan.candidates;
           const Verdict v = check(g);
-          if (v != Verdict::ok) {
+          if (v != Verdict::kOk) {
             ++plan.rejected[std::size_t(v)];
             continue;
           }

@@ -220,7 +220,7 @@ void write_depth_colormap_png(const Image<float>& depth_m, const fs::path& path,
 // then reports any key nobody read, with file:line:column. Wrong types and values are InputErrors
 // with the same position.
 
-/// Documentation of one key, recorded as it is read (for `bench list keys`).
+/// Documentation of one key, recorded as it is read (ConfigSection::documented_keys).
 struct KeyDoc {
   std::string path, default_value, doc;
 };

@@ -102,7 +102,7 @@ void complete_extrusion(const View& view, bool table_known, const CompletionSpec
   if (rotational_kind) {
     const auto& f = choice.rotational;
     c.hollow = f.hollow;
-    c.family.kind = grasp::GraspFamily::Kind::rotational;
+    c.family.kind = grasp::GraspFamily::Kind::kRotational;
     c.family.axis = Line{f.axis.point, f.axis.direction.normalized()};
     c.family.alpha_min = std::numeric_limits<double>::infinity();
     c.family.alpha_max = -std::numeric_limits<double>::infinity();
@@ -112,7 +112,7 @@ void complete_extrusion(const View& view, bool table_known, const CompletionSpec
     }
   } else {
     const auto& f = choice.linear;
-    c.family.kind = grasp::GraspFamily::Kind::linear;
+    c.family.kind = grasp::GraspFamily::Kind::kLinear;
     c.family.axis = Line{f.world_T_profile.translation(), f.world_T_profile.linear().col(2)};
     c.family.alpha_min = f.w_min;
     c.family.alpha_max = f.w_max;

@@ -355,8 +355,8 @@ frame for points). Arrays are read-only views of the C++ completion (no copy).
       .def_property_readonly("family", [](const PyCompletion& self) {
         const grasp::GraspFamily& f = self.c->family;
         py::dict d;
-        d["kind"] = f.kind == grasp::GraspFamily::Kind::rotational ? "rotational"
-                    : f.kind == grasp::GraspFamily::Kind::linear   ? "linear"
+        d["kind"] = f.kind == grasp::GraspFamily::Kind::kRotational ? "rotational"
+                    : f.kind == grasp::GraspFamily::Kind::kLinear   ? "linear"
                                                                    : "none";
         d["axis_point"] = vec3_to_array(f.axis.point);
         d["axis_direction"] = vec3_to_array(f.axis.direction);

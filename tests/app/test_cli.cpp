@@ -941,13 +941,13 @@ TEST(AppSteps, AGraspFamilySpansTheMeshAlongItsAxis) {
   // A 4 cm x 6 cm box 10 cm tall; the axis along x through (0.01, 0, 0.03).
   const symgrasp::Mesh box = symgrasp::make_extruded_polygon({{-0.02, -0.03}, {0.02, -0.03}, {0.02, 0.03}, {-0.02, 0.03}}, 0.10);
   const symgrasp::Line axis{Vec3(0.01, 0, 0.03), Vec3::UnitX()};
-  const auto family = symgrasp::app::family_on_mesh(symgrasp::grasp::GraspFamily::Kind::linear, axis, box);
-  EXPECT_EQ(family.kind, symgrasp::grasp::GraspFamily::Kind::linear);
+  const auto family = symgrasp::app::family_on_mesh(symgrasp::grasp::GraspFamily::Kind::kLinear, axis, box);
+  EXPECT_EQ(family.kind, symgrasp::grasp::GraspFamily::Kind::kLinear);
   EXPECT_EQ(family.axis.point, axis.point);
   EXPECT_NEAR(family.alpha_min, -0.03, 1e-12);
   EXPECT_NEAR(family.alpha_max, 0.01, 1e-12);
   // Along z from the base: the box's height.
-  const auto up = symgrasp::app::family_on_mesh(symgrasp::grasp::GraspFamily::Kind::rotational,
+  const auto up = symgrasp::app::family_on_mesh(symgrasp::grasp::GraspFamily::Kind::kRotational,
                                                 symgrasp::Line{Vec3::Zero(), Vec3::UnitZ()}, box);
   EXPECT_NEAR(up.alpha_min, 0.0, 1e-12);
   EXPECT_NEAR(up.alpha_max, 0.10, 1e-12);

@@ -20,7 +20,7 @@ inline Mesh box(double x0, double x1, double y0, double y1, double height) {
 
 inline GraspFamily vertical_family(double x, double y, double height) {
   GraspFamily f;
-  f.kind = GraspFamily::Kind::rotational;
+  f.kind = GraspFamily::Kind::kRotational;
   f.axis.point = Vec3(x, y, 0.0);
   f.axis.direction = Vec3::UnitZ();
   f.alpha_min = 0.0;

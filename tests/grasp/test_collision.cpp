@@ -85,5 +85,20 @@ TEST(Gripper, CentreOfMassOfACylinderIsHalfWayUp) {
   EXPECT_NEAR(c.z(), 0.06, 1e-9);
 }
 
+
+// Every verdict's name (as results tables print it) parses back to the verdict; kCount sizes the
+// planner's rejection counts.
+TEST(GraspVerdict, EveryValueParsesBackFromItsString) {
+  for (std::size_t i = 0; i < std::size_t(Verdict::kCount); ++i) {
+    Verdict parsed = Verdict::kCount;
+    ASSERT_TRUE(StringToVerdict(to_string(Verdict(i)), &parsed)) << to_string(Verdict(i));
+    EXPECT_EQ(parsed, Verdict(i));
+  }
+  Verdict untouched = Verdict::kPivot;
+  EXPECT_FALSE(StringToVerdict("unknown", &untouched));
+  EXPECT_EQ(untouched, Verdict::kPivot);
+  EXPECT_EQ(GraspPlan{}.rejected.size(), std::size_t(Verdict::kCount));
+}
+
 }  // namespace
 }  // namespace symgrasp::grasp

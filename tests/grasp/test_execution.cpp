@@ -22,7 +22,7 @@ TEST(Execution, CompletionThreeMillimetresSmallerCollidesWithATightMargin) {
     GripperGeometry gripper;
     gripper.opening_margin = margin;
     Grasp g = side_grasp(0, 0, 0.06, Vec3::UnitX());
-    ASSERT_EQ(check_grasp(g, completion, Obstacles{}, gripper, CheckOptions{}), Verdict::ok);
+    ASSERT_EQ(check_grasp(g, completion, Obstacles{}, gripper, CheckOptions{}), Verdict::kOk);
     EXPECT_NEAR(g.width, 2 * (R - 0.003), 1e-4);
     EXPECT_NEAR(g.opening, g.width + margin, 1e-12);
     const Execution e = execute_grasp(g, truth, com, Obstacles{}, gripper, ExecutionOptions{}, Pose::Identity());
@@ -41,7 +41,7 @@ TEST(Execution, FingerMissesWhenTheObjectIsElsewhere) {
   const Mesh can = cylinder(R, H);
   const CollisionMesh truth(can);
   Grasp g = side_grasp(0, 0, 0.06, Vec3::UnitX());
-  ASSERT_EQ(check_grasp(g, truth, Obstacles{}, GripperGeometry{}, CheckOptions{}), Verdict::ok);
+  ASSERT_EQ(check_grasp(g, truth, Obstacles{}, GripperGeometry{}, CheckOptions{}), Verdict::kOk);
   // Off by 8 cm upward: the jaws pass above the lid and close on air.
   Pose error = Pose::Identity();
   error.translation() = Vec3(0.0, 0.0, 0.08);
@@ -61,7 +61,7 @@ TEST(Execution, GravityLeverAboutTheContactAxis) {
     g.centre = Vec3(0.0, y, 0.02);
     g.approach = -Vec3::UnitZ();
     g.closing = Vec3::UnitX();
-    ASSERT_EQ(check_grasp(g, truth, Obstacles{}, GripperGeometry{}, CheckOptions{}), Verdict::ok);
+    ASSERT_EQ(check_grasp(g, truth, Obstacles{}, GripperGeometry{}, CheckOptions{}), Verdict::kOk);
     const Execution e = execute_grasp(g, truth, com, Obstacles{}, GripperGeometry{}, ExecutionOptions{}, Pose::Identity());
     EXPECT_NEAR(e.moment_arm, std::abs(y), 1e-9);
     EXPECT_EQ(e.success, y < 0.015) << e.failure;

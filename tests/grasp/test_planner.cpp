@@ -48,7 +48,7 @@ TEST(Planner, NineCentimetreCylinderHasNoGraspAcrossItsBody) {
   auto rng = stream("nine");
   const GraspPlan plan = planner.plan(vertical_family(0, 0, H), rng);
   EXPECT_TRUE(plan.grasps.empty());
-  EXPECT_GT(plan.rejected[std::size_t(Verdict::too_wide)], 0u);
+  EXPECT_GT(plan.rejected[std::size_t(Verdict::kTooWide)], 0u);
 }
 
 // 2-D separating-axis test of two rectangles (centre, unit axis u, half extents along u and u⊥).
@@ -101,10 +101,10 @@ TEST(Planner, ClutterBoxRemovesTheBlockedArcOfPhi) {
     const double phi = k * options.steps.delta_phi;
     Grasp g;
     const Verdict v = planner.member(seed, family, phi, 0.0, g);
-    ASSERT_TRUE(v == Verdict::ok || v == Verdict::collision_clutter) << to_string(v) << " at φ = " << phi / kDeg;
+    ASSERT_TRUE(v == Verdict::kOk || v == Verdict::kCollisionClutter) << to_string(v) << " at φ = " << phi / kDeg;
     const bool expected = analytically_blocked(phi, opening, options.gripper, options.check.approach_sweep, obstacle);
     blocked += expected;
-    if ((v == Verdict::collision_clutter) != expected) {
+    if ((v == Verdict::kCollisionClutter) != expected) {
       ++mismatches;
       // Only where the analytic arc ends: a neighbour within δφ has the other answer.
       const bool before = analytically_blocked(phi - options.steps.delta_phi, opening, options.gripper,
@@ -129,11 +129,11 @@ TEST(Planner, ArmFiltersUnreachableGrasps) {
     const GraspPlan plan = planner.plan(vertical_family(xy.x(), xy.y(), H), rng);
     if (xy.x() < 1.0) {
       EXPECT_FALSE(plan.grasps.empty());
-      EXPECT_GT(plan.rejected[std::size_t(Verdict::no_ik)], 0u);
+      EXPECT_GT(plan.rejected[std::size_t(Verdict::kNoIk)], 0u);
       for (const Grasp& g : plan.grasps) EXPECT_TRUE(arm.reachable(g, PlannerOptions{}.steps.delta_psi));
     } else {
       EXPECT_TRUE(plan.grasps.empty());
-      EXPECT_GT(plan.rejected[std::size_t(Verdict::no_ik)], 0u);
+      EXPECT_GT(plan.rejected[std::size_t(Verdict::kNoIk)], 0u);
     }
   }
 }
@@ -201,7 +201,7 @@ TEST(PlannerSteps, FamilyMembersCoverTheTurnOrTheExtent) {
     EXPECT_EQ(turn[k].second, 0.0);
   }
   GraspFamily prism = vertical_family(0, 0, 0.12);
-  prism.kind = GraspFamily::Kind::linear;
+  prism.kind = GraspFamily::Kind::kLinear;
   prism.alpha_min = 0.013;  // extent [1.3, 12] cm: mid-extent 6.65 cm
   const auto slide = family_members(side, prism, o);
   const double mid = 0.5 * (prism.alpha_min + prism.alpha_max);
@@ -234,7 +234,7 @@ TEST(ManipulabilitySearchSteps, BestMoveIsTheBestOfTheNeighbours) {
   int moves_checked = 0;
   for (int k = 0; k < 72; k += 9) {
     Grasp g;
-    if (planner.member(seed, family, k * options.delta_phi, 0.0, g, false) != Verdict::ok) continue;
+    if (planner.member(seed, family, k * options.delta_phi, 0.0, g, false) != Verdict::kOk) continue;
     const auto feasible = arm.feasible(g);
     if (feasible.empty()) continue;
     const auto start = arm.solve(g, feasible[0].variant, feasible[0].branch,
@@ -276,9 +276,9 @@ TEST(ManipulabilitySearchSteps, BestMoveIsTheBestOfTheNeighbours) {
   }
   EXPECT_GE(moves_checked, 2);
   GraspFamily prism = family;
-  prism.kind = GraspFamily::Kind::linear;
+  prism.kind = GraspFamily::Kind::kLinear;
   Grasp g;
-  ASSERT_EQ(planner.member(seed, prism, 0.0, 0.0, g, false), Verdict::ok);
+  ASSERT_EQ(planner.member(seed, prism, 0.0, 0.0, g, false), Verdict::kOk);
   EXPECT_EQ(neighbour_members(planner, prism, seed, g, options).size(), 3u) << "a linear family moves in α only";
 }
 
@@ -300,7 +300,7 @@ TEST(ManipulabilitySearch, EndsAtLatticeMaximaAndFindsTheBruteForceMaximum) {
   for (int k = 0; k < 72; ++k)
     for (int a = -7; a <= 7; ++a) {
       Grasp g;
-      if (planner.member(seed, family, k * options.delta_phi, a * options.delta_alpha, g, false) != Verdict::ok) continue;
+      if (planner.member(seed, family, k * options.delta_phi, a * options.delta_alpha, g, false) != Verdict::kOk) continue;
       if (branch < 0)
         for (const auto& f : arm.feasible(g))
           if (f.variant == variant) branch = f.branch;
@@ -321,7 +321,7 @@ TEST(ManipulabilitySearch, EndsAtLatticeMaximaAndFindsTheBruteForceMaximum) {
   int searches = 0;
   for (int k = 0; k < 72; k += 6) {
     Grasp g;
-    if (planner.member(seed, family, k * options.delta_phi, 0.0, g, false) != Verdict::ok) continue;
+    if (planner.member(seed, family, k * options.delta_phi, 0.0, g, false) != Verdict::kOk) continue;
     std::optional<ArmReach::Solution> s;
     for (int p = -36; p < 36 && !s; ++p) s = arm.solve(g, variant, branch, p * options.delta_psi);
     if (!s) continue;
