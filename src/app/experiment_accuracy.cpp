@@ -399,7 +399,7 @@ std::vector<ExtrusionVariant> read_ablation(const io::ConfigSection& a, const Ex
     for (const auto& other : variants)
       if (other.name == v.name) item.fail("name", "'" + v.name + "' appears twice");
     completion::RotationalOptions& ro = v.spec.rotational;
-    ro.energy = item.string("energy", ro.energy, "grid or kde", {"grid", "kde"});
+    completion::StringToRotationalEnergy(item.string("energy", completion::RotationalEnergyToString(ro.energy), "grid or kde", {"grid", "kde"}), &ro.energy);
     ro.grid_cells = int(item.integer("grid_cells", ro.grid_cells, "cells a side of the density grid", 2, 1000));
     ro.hill_climbing.max_evaluations = int(item.integer("max_evaluations", ro.hill_climbing.max_evaluations,
         "hill-climbing evaluations (0: the RANSAC axis alone)", 0, 10000000));

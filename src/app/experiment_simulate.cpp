@@ -216,7 +216,7 @@ std::string markdown(ExperimentContext& ctx, const SimulateSettings& s) {
   std::string md = fmt::format("# Simulate: {}\n\nView `{}`, noise model `{}`, seed {}. Noise std: returned depth "
                                "minus the noiseless render on the object's pixels (kinect), or RMS distance of the "
                                "cut's points to the mesh (cut).\n\n",
-                               ctx.name(), s.view, s.sensor.noise.model, ctx.seed());
+                               ctx.name(), s.view, sim::NoiseKindToString(s.sensor.noise.model), ctx.seed());
   {
     const std::vector<std::string> header{"object", "location", "trial", "valid px", "object px", "object points",
                                  "noise std (mm)", "model σ (mm)", "table tilt (deg)", "sim (ms)", "perception (ms)", "status"};

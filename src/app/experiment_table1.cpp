@@ -291,7 +291,7 @@ std::string table1_intro(const ExperimentContext& ctx, const Table1Settings& s) 
       "table, or larger than twice the observed extent); the mean accuracy (fitted surface → true mesh) and "
       "completeness (true surface → fitted mesh) in mm over all completed rows and over the ok rows. Simulated "
       "Kinect, noise model `{}`, seed {}; {}.\n\n",
-      ctx.name(), s.sensor.noise.model, ctx.seed(),
+      ctx.name(), sim::NoiseKindToString(s.sensor.noise.model), ctx.seed(),
       ctx.threads() == 1 ? "one trial at a time" : fmt::format("{} threads: times are wall-clock while other trials run", ctx.threads()));
 }
 

@@ -44,8 +44,9 @@ sim::SensorOptions read_sensor(const io::ConfigSection& config) {
   const io::ConfigSection s = config.section("sensor", "Kinect sensor effects");
   sim::SensorOptions o;
   sim::NoiseModel& n = o.noise;
-  n.model = s.string("noise", "disparity", "axial noise model: disparity (Khoshelham & Elberink 2012), "
-                     "nguyen (Nguyen et al. 2012) or none", {"disparity", "nguyen", "none"});
+  StringToNoiseKind(s.string("noise", sim::NoiseKindToString(n.model), "axial noise model: disparity (Khoshelham & "
+                             "Elberink 2012), nguyen (Nguyen et al. 2012) or none", {"disparity", "nguyen", "none"}),
+                    &n.model);
   n.khoshelham_k = s.number("khoshelham_k", n.khoshelham_k, "sigma_z = k z^2 (1/m), Khoshelham & Elberink 2012", 0.0, 1.0);
   n.subpixel = s.number("subpixel", n.subpixel, "disparity resolution, px (1/8 for the Kinect)", 1e-4, 10.0);
   n.nguyen_axial_a = s.number("nguyen_axial_a", n.nguyen_axial_a, "Nguyen 2012: sigma_z = a + b (z - z0)^2, a in m", 0.0, 1.0);

@@ -52,7 +52,7 @@ void read_extrusion(const io::ConfigSection& config, CompletionSpec& spec) {
   completion::RotationalOptions& ro = spec.rotational;
   ro.pairs = int(e.integer("pairs", ro.pairs, "normal-line pair hypotheses", 10, 10000000));
   ro.grid_cells = int(e.integer("grid_cells", ro.grid_cells, "cells a side of the (r, h) density grid (5-30 in the paper)", 2, 1000));
-  ro.energy = e.string("energy", ro.energy, "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"});
+  completion::StringToRotationalEnergy(e.string("energy", completion::RotationalEnergyToString(ro.energy), "grid (eq. 3, soft binning) or kde (exact Parzen density, slow reference)", {"grid", "kde"}), &ro.energy);
   ro.energy_max_points = int(e.integer("energy_max_points", ro.energy_max_points, "the grid energy uses evenly spaced "
                                        "points, at most this many (0: all)", 0, 100000000));
   ro.hill_climbing.max_evaluations = int(e.integer("max_evaluations", ro.hill_climbing.max_evaluations,

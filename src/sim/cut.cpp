@@ -192,7 +192,7 @@ NoisyPatch noisy_patch(const Cloud& samples, const std::vector<std::uint32_t>& p
   out.depths.reserve(patch.size());
   for (const std::uint32_t k : patch) {
     const Vec3& p = samples.points[k];
-    if (noise.model == "none") {  // the sample itself, exactly (no round trip through the ray)
+    if (noise.model == NoiseKind::kNone) {  // the sample itself, exactly (no round trip through the ray)
       out.points.push_back(p);
       out.depths.push_back(-(p - eye).dot(d));
       continue;
@@ -203,11 +203,11 @@ NoisyPatch noisy_patch(const Cloud& samples, const std::vector<std::uint32_t>& p
     const double z = -ray.dot(d);  // depth along the viewing axis (the camera looks along −d)
     double z_noisy = z;
     Vec3 lateral = Vec3::Zero();
-    if (noise.model == "disparity") {
+    if (noise.model == NoiseKind::kDisparity) {
       RandomStream s = root.substream(k);
       z_noisy = disparity_depth(noise, camera, z, sigma_disparity, s.gaussian());
       if (!(z_noisy > 0)) continue;  // no return
-    } else if (noise.model == "nguyen") {
+    } else if (noise.model == NoiseKind::kNguyen) {
       RandomStream s = root.substream(k);
       const double theta = std::min(std::acos(std::min(1.0, std::abs(samples.normals[k].dot(u)))), theta_cap);
       z_noisy = z + expected_axial_sigma(noise, camera, z, theta) * s.gaussian();
@@ -266,7 +266,6 @@ void subsample(std::vector<std::size_t>& kept, std::size_t count, const RandomSt
 CutView cut_view(const Mesh& mesh, const CutOptions& options, const NoiseModel& noise, const SensorOptions& holes,
                  const KinectCamera& camera, RandomStream& rng) {
   validate(mesh, options, holes, camera);
-  (void)expected_axial_sigma(noise, camera, 1.0, 0.0);  // validates the model name (InputError)
   const Box3 box = bounding_box(mesh.vertices);
   const Vec3 c = box.center();
   const double reach = 0.5 * box.extents().norm();

@@ -25,15 +25,35 @@ double disparity_depth_step(const NoiseModel& m, const KinectCamera& cam, double
   return z * z / (cam.disparity_focal * cam.baseline) * m.subpixel;
 }
 
-double expected_axial_sigma(const NoiseModel& m, const KinectCamera&, double z, double theta) {
-  if (m.model == "none") return 0.0;
-  if (m.model == "disparity") return m.khoshelham_k * z * z;
-  if (m.model == "nguyen") {
-    double s = m.nguyen_axial_a + m.nguyen_axial_b * (z - m.nguyen_axial_z0) * (z - m.nguyen_axial_z0);
-    if (theta > kPi / 3) s += m.nguyen_angle_c * theta * theta / (std::sqrt(z) * (kHalfPi - theta) * (kHalfPi - theta));
-    return s;
+std::string NoiseKindToString(NoiseKind kind) {
+  switch (kind) {
+    case NoiseKind::kDisparity: return "disparity";
+    case NoiseKind::kNguyen: return "nguyen";
+    case NoiseKind::kNone: return "none";
   }
-  throw InputError("noise model '" + m.model + "' is not one of disparity, nguyen, none");
+  return "unknown";
+}
+
+bool StringToNoiseKind(const std::string& name, NoiseKind* kind) {
+  for (const NoiseKind k : {NoiseKind::kDisparity, NoiseKind::kNguyen, NoiseKind::kNone})
+    if (name == NoiseKindToString(k)) {
+      *kind = k;
+      return true;
+    }
+  return false;
+}
+
+double expected_axial_sigma(const NoiseModel& m, const KinectCamera&, double z, double theta) {
+  switch (m.model) {
+    case NoiseKind::kNone: return 0.0;
+    case NoiseKind::kDisparity: return m.khoshelham_k * z * z;
+    case NoiseKind::kNguyen: {
+      double s = m.nguyen_axial_a + m.nguyen_axial_b * (z - m.nguyen_axial_z0) * (z - m.nguyen_axial_z0);
+      if (theta > kPi / 3) s += m.nguyen_angle_c * theta * theta / (std::sqrt(z) * (kHalfPi - theta) * (kHalfPi - theta));
+      return s;
+    }
+  }
+  throw std::invalid_argument("expected_axial_sigma: unknown noise model");
 }
 
 double disparity_noise_px(const NoiseModel& m, const KinectCamera& cam) {
@@ -51,7 +71,7 @@ double disparity_depth(const NoiseModel& m, const KinectCamera& cam, double z, d
 double nguyen_theta_cap(const SensorOptions& o) { return std::clamp(o.grazing_max_deg, 0.0, 89.0) * kPi / 180.0; }
 
 double expected_lateral_sigma_px(const NoiseModel& m, double theta) {
-  if (m.model != "nguyen") return 0.0;
+  if (m.model != NoiseKind::kNguyen) return 0.0;
   return m.nguyen_lateral_a + m.nguyen_lateral_b * theta / (kHalfPi - theta);
 }
 
@@ -146,7 +166,7 @@ Image<float> noisy_depth(const KinectCamera& camera, const Render& clean, const 
   const int W = px.W;
   Image<float> depth(W, px.H, 0.0f);
   const double sigma_disparity = disparity_noise_px(m, camera);
-  const bool disparity = m.model == "disparity", nguyen = m.model == "nguyen";
+  const bool disparity = m.model == NoiseKind::kDisparity, nguyen = m.model == NoiseKind::kNguyen;
   const double theta_cap = nguyen_theta_cap(o);
   tbb::parallel_for(0, px.H, [&](int v) {
     RandomStream row = rng.substream(std::uint64_t(v));

@@ -92,13 +92,20 @@ class RayCaster {
 // Sensor effects (sensor.cpp). Each is switchable; every constant is a config key.
 
 /// Axial noise model: exactly one at a time (both describe the same physics; never stack them).
+/// The sensor's axial noise models (NoiseModel::model).
+enum class NoiseKind { kDisparity, kNguyen, kNone };
+/// "disparity", "nguyen", "none" (the config's `sensor.noise` values).
+std::string NoiseKindToString(NoiseKind kind);
+/// False (and `kind` untouched) for a name that is no noise model.
+bool StringToNoiseKind(const std::string& name, NoiseKind* kind);
+
 struct NoiseModel {
-  /// "disparity": Gaussian noise in disparity, then rounding to `subpixel` px, so that the total
+  /// kDisparity: Gaussian noise in disparity, then rounding to `subpixel` px, so that the total
   /// depth error has std σ_z = khoshelham_k · z² (Khoshelham & Elberink, Sensors 2012, fitted to
   /// already-quantized data: the Gaussian part is σ_g = √(σ_z² − Δz²/12), Δz the depth step of
-  /// one subpixel). "nguyen": Gaussian σ_z(z, θ) and lateral σ_L(θ) of Nguyen, Izadi & Lovell,
-  /// 3DIMPVT 2012. "none": noiseless depth.
-  std::string model = "disparity";
+  /// one subpixel). kNguyen: Gaussian σ_z(z, θ) and lateral σ_L(θ) of Nguyen, Izadi & Lovell,
+  /// 3DIMPVT 2012. kNone: noiseless depth.
+  NoiseKind model = NoiseKind::kDisparity;
   double khoshelham_k = 1.425e-3;  ///< 1/m: σ_z = k z² (Khoshelham & Elberink 2012, eq. 10 fit)
   double subpixel = 1.0 / 8.0;     ///< px: the Kinect's disparity resolution
   // Nguyen et al. 2012, eqs. 5–6 (z in metres, θ the angle between ray and surface normal):

@@ -24,7 +24,7 @@ RandomStream stream(std::int64_t trial, const std::string& stage = "cut") {
 
 NoiseModel model(const std::string& name) {
   NoiseModel m;
-  m.model = name;
+  EXPECT_TRUE(StringToNoiseKind(name, &m.model)) << name;
   return m;
 }
 
@@ -400,7 +400,8 @@ TEST(CutView, BadOptionsThrow) {
     b.distance = dist;
     EXPECT_THROW(call(m, b), std::invalid_argument) << dist;
   }
-  EXPECT_THROW(call(m, o, "gaussian"), InputError);
+  NoiseKind unknown;  // a bad model name is refused where it is read (the config's choices), not here
+  EXPECT_FALSE(StringToNoiseKind("gaussian", &unknown));
   try {
     CutOptions b = o;
     b.fraction = 2;

@@ -39,7 +39,7 @@ Scene bare(std::vector<Mesh> meshes) {
 
 SensorOptions noise_only(const std::string& model) {
   SensorOptions o;
-  o.noise.model = model;
+  EXPECT_TRUE(StringToNoiseKind(model, &o.noise.model)) << model;
   o.shadow = o.edges = o.grazing = o.holes = false;
   return o;
 }
@@ -195,4 +195,16 @@ TEST(Sensor, SameSeedSameFrameAcrossThreadsAndDifferentSeedDifferentFrame) {
   EXPECT_EQ(a.depth.pixels, b.depth.pixels);
   const SensorFrame c = simulate_frame(caster, cam, o, stream(4));
   EXPECT_NE(a.depth.pixels, c.depth.pixels);
+}
+
+// Every noise model's name (the config's `sensor.noise` values) parses back to it.
+TEST(NoiseKind, EveryValueParsesBackFromItsString) {
+  for (const NoiseKind k : {NoiseKind::kDisparity, NoiseKind::kNguyen, NoiseKind::kNone}) {
+    NoiseKind parsed = k == NoiseKind::kNone ? NoiseKind::kDisparity : NoiseKind::kNone;
+    ASSERT_TRUE(StringToNoiseKind(NoiseKindToString(k), &parsed)) << NoiseKindToString(k);
+    EXPECT_EQ(parsed, k);
+  }
+  NoiseKind untouched = NoiseKind::kNguyen;
+  EXPECT_FALSE(StringToNoiseKind("gaussian", &untouched));
+  EXPECT_EQ(untouched, NoiseKind::kNguyen);
 }

@@ -37,6 +37,16 @@ namespace symgrasp::completion {
 // Rotational extrusion (rotational.cpp)
 // =============================================================================================
 
+/// The refinement objective of `fit_rotational` (RotationalOptions::energy).
+enum class RotationalEnergy {
+  kGrid,  ///< eq. 3 on the bilinearly (softly) binned (r, h) grid: fast, the default
+  kKde,   ///< the exact Parzen kernel density the paper approximates: the slow reference
+};
+/// "grid", "kde" (the config's `extrusion.energy` values).
+std::string RotationalEnergyToString(RotationalEnergy energy);
+/// False (and `energy` untouched) for a name that is no objective.
+bool StringToRotationalEnergy(const std::string& name, RotationalEnergy* energy);
+
 /// Settings of `fit_rotational`. Lengths in metres, angles in degrees where the name says so.
 struct RotationalOptions {
   /// Point pairs drawn to make axis hypotheses (intersections of their normal lines). Default 2000.
@@ -66,10 +76,10 @@ struct RotationalOptions {
   /// a 3.5 mm mug wall look 5 mm thick at 20 cells, 0.5 mm off at 30), and a 0.5° tilt of a
   /// noiseless half cylinder is only visible at 30 cells and more.
   int grid_cells = 30;
-  /// Refinement objective: "grid" = eq. 3 on the bilinearly (softly) binned grid (fast, default);
-  /// "kde" = the exact Parzen kernel density the paper approximates (slow reference, O(n²) per
+  /// Refinement objective: kGrid = eq. 3 on the bilinearly (softly) binned grid (fast, default);
+  /// kKde = the exact Parzen kernel density the paper approximates (slow reference, O(n²) per
   /// evaluation over at most `kde_max_points` points).
-  std::string energy = "grid";
+  RotationalEnergy energy = RotationalEnergy::kGrid;
   /// Gaussian kernel bandwidth of the "kde" energy in the (r, h) half-plane (m). Default 0.002.
   double kde_bandwidth = 0.002;
   /// The "kde" energy uses every k-th point so that at most this many remain. Default 600.

@@ -158,8 +158,8 @@ Line axis_of(const Eigen::VectorXd& x, const Vec3& c0, const Vec3& d0, const Vec
 
 /// The option checks of `fit_rotational` (see its \throws).
 void check_options(const RotationalOptions& opt) {
-  if (opt.energy != "grid" && opt.energy != "kde")
-    throw std::invalid_argument("fit_rotational: energy must be \"grid\" or \"kde\", got \"" + opt.energy + "\"");
+  if (opt.energy != RotationalEnergy::kGrid && opt.energy != RotationalEnergy::kKde)
+    throw std::invalid_argument("fit_rotational: energy must be kGrid or kKde, got " + std::to_string(int(opt.energy)));
   if (opt.grid_cells < 1 || opt.revolve_segments < 1 || !(opt.profile_bin > 0))
     throw std::invalid_argument("fit_rotational: grid_cells, revolve_segments and profile_bin must be positive");
 }
@@ -207,6 +207,23 @@ std::optional<Vec3> axis_point_for_direction(const Cloud& cloud, const Vec3& dir
     for (std::size_t k = 0; k < lines.size(); ++k) keep[k] = res[k] <= limit;
   }
   return Vec3(c.x() * e1 + c.y() * e2);
+}
+
+std::string RotationalEnergyToString(RotationalEnergy energy) {
+  switch (energy) {
+    case RotationalEnergy::kGrid: return "grid";
+    case RotationalEnergy::kKde: return "kde";
+  }
+  return "unknown";
+}
+
+bool StringToRotationalEnergy(const std::string& name, RotationalEnergy* energy) {
+  for (const RotationalEnergy e : {RotationalEnergy::kGrid, RotationalEnergy::kKde})
+    if (name == RotationalEnergyToString(e)) {
+      *energy = e;
+      return true;
+    }
+  return false;
 }
 
 EnergyGrid make_energy_grid(const std::vector<Vec3>& points, const Line& axis, int cells) {
@@ -392,7 +409,7 @@ InitialAxis initial_axis(const std::vector<Vec3>& hypotheses, const RotationalOp
 
 RefinedAxis refine_by_hill_climbing(const std::vector<Vec3>& epts, const Line& start, const RotationalOptions& opt,
                                     RandomStream& stream) {
-  const bool kde = opt.energy == "kde";
+  const bool kde = opt.energy == RotationalEnergy::kKde;
   RefinedAxis out;
   out.start = start;
   const Vec3 d0 = start.direction, c0 = start.point;
@@ -454,7 +471,7 @@ StartVerdict arbitrate_starts(const Cloud& cloud, const Line& ransac_axis, const
 
 RefinedAxis refine_from_starts(const Cloud& cloud, const Line& initial, const Vec3& centroid,
                                const RotationalOptions& opt, RandomStream& rng, RotationalFit& fit) {
-  const bool kde = opt.energy == "kde";
+  const bool kde = opt.energy == RotationalEnergy::kKde;
   const std::vector<Vec3> epts = strided(cloud.points, kde ? opt.kde_max_points : opt.energy_max_points);
   RefinedAxis chosen = refine_by_hill_climbing(epts, initial, opt, rng);
   // Second start: the supporting plane's normal through the point that its normal lines pass

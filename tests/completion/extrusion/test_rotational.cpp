@@ -592,7 +592,7 @@ TEST(FitRotational, KernelDensityReferenceAgreesWithTheGrid) {
   RandomStream cut_rng = stream("soup_can", 3, "cut");
   const CutCloud cc = cut_cloud(mesh, false, cut_rng);
   RotationalOptions kde;
-  kde.energy = "kde";
+  kde.energy = RotationalEnergy::kKde;
   RandomStream a = stream("soup_can", 3, "ransac"), b = stream("soup_can", 3, "ransac");
   const RotationalFit fg = fit_rotational(cc.cloud, {}, a), fk = fit_rotational(cc.cloud, kde, b);
   ASSERT_TRUE(fg.found && fk.found);
@@ -623,7 +623,7 @@ TEST(FitRotational, ReportsWhyNothingWasFound) {
   EXPECT_FALSE(f.found);
   EXPECT_NE(f.reason.find("hypotheses"), std::string::npos);
   RotationalOptions bad;
-  bad.energy = "nope";
+  bad.energy = RotationalEnergy(7);
   EXPECT_THROW(fit_rotational(plane, bad, rng), std::invalid_argument);
 }
 
@@ -987,4 +987,16 @@ TEST(RotationalSteps, RevolvedSamplesKeepTheirRadiusAndHeight) {
   }
   // A vanishing normal becomes the radial direction.
   EXPECT_NEAR(rev.normals[2].dot(rev.points[2] - tilted.point), 0.03, 1e-12);
+}
+
+// Every refinement objective's name (the config's `extrusion.energy` values) parses back to it.
+TEST(RotationalEnergyNames, EveryValueParsesBackFromItsString) {
+  for (const RotationalEnergy e : {RotationalEnergy::kGrid, RotationalEnergy::kKde}) {
+    RotationalEnergy parsed = e == RotationalEnergy::kGrid ? RotationalEnergy::kKde : RotationalEnergy::kGrid;
+    ASSERT_TRUE(StringToRotationalEnergy(RotationalEnergyToString(e), &parsed)) << RotationalEnergyToString(e);
+    EXPECT_EQ(parsed, e);
+  }
+  RotationalEnergy untouched = RotationalEnergy::kKde;
+  EXPECT_FALSE(StringToRotationalEnergy("parzen", &untouched));
+  EXPECT_EQ(untouched, RotationalEnergy::kKde);
 }

@@ -67,7 +67,7 @@ Seen see(const Mesh& mesh, const Vec2& xy, double yaw_deg, const std::string& no
   s.height = bounding_box(mesh.vertices).extents().z();
   const sim::RayCaster caster(scene);
   sim::SensorOptions sensor;  // shadow, edges, grazing (80°), holes: all on
-  sensor.noise.model = noise;
+  EXPECT_TRUE(sim::StringToNoiseKind(noise, &sensor.noise.model)) << noise;
   const RandomStream rng(StreamKey{7, "test_symmetry", "object", "test", 0, "noise"});
   const sim::SensorFrame frame = sim::simulate_frame(caster, s.camera, sensor, rng);
   const perception::Perception p =
