@@ -25,17 +25,7 @@ import symgrasp
 
 def can_mesh(radius=0.035, height=0.15, segments=64):
     """A closed can about +z in its object frame, metres (the household soda can's size)."""
-    a = 2 * np.pi * np.arange(segments) / segments
-    ring = np.column_stack([radius * np.cos(a), radius * np.sin(a)])
-    v = np.vstack([[0, 0, 0], [0, 0, height], np.column_stack([ring, np.zeros(segments)]),
-                   np.column_stack([ring, np.full(segments, height)])])
-    k = np.arange(segments)
-    b0, b1 = 2 + k, 2 + (k + 1) % segments
-    t0, t1 = b0 + segments, b1 + segments
-    faces = np.vstack([np.column_stack([b0, b1, t1]), np.column_stack([b0, t1, t0]),
-                       np.column_stack([np.zeros(segments, int), b1, b0]),
-                       np.column_stack([np.ones(segments, int), t0, t1])])
-    return symgrasp.Mesh(v, faces, name="bench/can")
+    return symgrasp.revolved_mesh([(0, 0), (radius, 0), (radius, height), (0, height)], segments, name="bench/can")
 
 
 def view_of(mesh, n):

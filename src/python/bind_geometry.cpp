@@ -3,6 +3,9 @@
 // directly (docs/CONVENTIONS.md §6).
 #include <spdlog/spdlog.h>
 
+#include <array>
+#include <cmath>
+
 #include "common.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -139,6 +142,23 @@ cloud). Arrays are read-only views of the C++ View (no copy).
 
 /// load_mesh: a mesh file imported and normalized as bench loads it.
 void bind_load_mesh(py::module_& m) {
+  m.def("revolved_mesh", [](const std::vector<std::array<double, 2>>& profile_rz, int segments, const std::string& name) {
+    if (profile_rz.size() < 3) throw InputError("profile_rz: expected at least 3 (r, z) points");
+    if (segments < 3) throw InputError("segments: expected at least 3");
+    std::vector<Vec2> profile;
+    for (const auto& q : profile_rz) {
+      if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && q[0] >= 0.0)) throw InputError("profile_rz: expected finite r >= 0 and z");
+      profile.emplace_back(q[0], q[1]);
+    }
+    auto out = std::make_shared<PyMesh>();
+    out->mesh = std::make_shared<Mesh>(make_revolved_profile(profile, segments));
+    out->name = name;
+    return out;
+  }, py::arg("profile_rz"), py::arg("segments") = 64, py::arg("name") = "file/revolved", R"doc(
+A closed solid of revolution about +z (core's make_revolved_profile): the profile polygon in the
+(r, z) half-plane, metres, counter-clockwise (outer wall upward; r = 0 points are poles), e.g. a can
+[(0, 0), (0.03, 0), (0.03, 0.12), (0, 0.12)]. `segments` facets around the axis.
+)doc");
   m.def("load_mesh", [](const std::filesystem::path& path, const std::string& units, const std::string& up,
                         const std::optional<std::string>& name) {
     io::MeshImportOptions options;

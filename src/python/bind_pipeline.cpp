@@ -46,6 +46,17 @@ pipeline::Method method_named(const std::string& name) {
   return method;
 }
 
+/// As complete_command: the settings (read_settings), then the method and the seed.
+pipeline::CompletionSpec completion_spec(const std::optional<std::string>& config_file,
+                                         const std::optional<std::string>& config_text, const std::string& method,
+                                         std::uint64_t seed, perception::PerceptionOptions& perception) {
+  pipeline::CompletionSpec spec;
+  read_settings(config_file, config_text, spec, perception);
+  spec.method = method_named(method);
+  spec.seed = seed;
+  return spec;
+}
+
 std::optional<Eigen::Vector4d> plane_from(const py::object& table) {
   if (table.is_none()) return std::nullopt;
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
@@ -122,12 +133,8 @@ PyCompletion complete_points(const py::handle& points, const py::object& normals
   PyCompletion out;
   {
     py::gil_scoped_release release;
-    // As complete_command: the settings, then the method and the seed.
-    pipeline::CompletionSpec spec;
     perception::PerceptionOptions perception;
-    read_settings(config_file, config_text, spec, perception);
-    spec.method = method_named(method);
-    spec.seed = seed;
+    const pipeline::CompletionSpec spec = completion_spec(config_file, config_text, method, seed, perception);
     // As complete_clouds and complete_one_cloud, the option names being the arguments'.
     if (!viewpoint.allFinite()) throw InputError("viewpoint must be finite");
     if (up && !(up->allFinite() && up->norm() > 1e-12)) throw InputError("up must be a non-zero finite vector");
@@ -166,11 +173,8 @@ PyCompletion complete_view(const PyView& view, const py::object& table_in, const
   PyCompletion out;
   out.view = view.view;
   py::gil_scoped_release release;
-  pipeline::CompletionSpec spec;
   perception::PerceptionOptions perception;
-  read_settings(config_file, config_text, spec, perception);
-  spec.method = method_named(method);
-  spec.seed = seed;
+  const pipeline::CompletionSpec spec = completion_spec(config_file, config_text, method, seed, perception);
   if (own_table) table = view.view->table;
   else if (abcd) table = pipeline::checked_table(*abcd, view.view->viewpoint(), "table");
   out.c = std::make_shared<pipeline::Completion>(pipeline::complete(*view.view, table, spec));

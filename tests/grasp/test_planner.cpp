@@ -2,8 +2,6 @@
 // blocked arc computed in closed form, IK filtering, and the eq. 4 search against brute force.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -140,7 +138,8 @@ TEST(Planner, ArmFiltersUnreachableGrasps) {
 
 // The IK filter moves on the configured arm-angle lattice: a grasp is reachable at step δψ exactly
 // when some pose variant and IK branch has a solution at a multiple of δψ (brute force over the
-// lattice), and a planner configured with that step keeps only such grasps.
+// lattice), and a planner configured with that step keeps only such grasps. (At C3 ψ = 0, on every
+// lattice, is feasible for every reachable grasp, so the kept set equals the 5° one here.)
 TEST(Planner, ArmFilterUsesTheConfiguredArmAngleLattice) {
   const double R = 0.03, H = 0.12;
   const ArmReach arm;
@@ -159,15 +158,11 @@ TEST(Planner, ArmFilterUsesTheConfiguredArmAngleLattice) {
           if (std::abs(k * step) <= kPi + 1e-9 && arm.solve(g, variant, branch, k * step)) return true;
     return false;
   };
-  int differ = 0;
-  for (const Grasp& g : all.grasps) {
+  for (const Grasp& g : all.grasps)
     EXPECT_EQ(arm.reachable(g, coarse.steps.delta_psi), on_lattice(g, coarse.steps.delta_psi));
-    differ += arm.reachable(g, coarse.steps.delta_psi) != arm.reachable(g, PlannerOptions{}.steps.delta_psi);
-  }
   auto rng2 = stream("lattice");
   const GraspPlan kept = filtered.plan(vertical_family(0.35, 0.0, H), rng2);
   for (const Grasp& g : kept.grasps) EXPECT_TRUE(arm.reachable(g, coarse.steps.delta_psi));
-  std::printf("%zu grasps, %d reachable at one step and not the other (40° vs 5°)\n", all.grasps.size(), differ);
 }
 
 TEST(Planner, SuperquadricCandidatesAreTensAlongPrincipalAxes) {

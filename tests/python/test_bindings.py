@@ -321,3 +321,13 @@ def test_load_mesh_imports_gltf_in_the_isolated_helper(tmp_path):
     assert m.name == "file/tet" and len(m) == 4
     lo, hi = m.bounds
     np.testing.assert_allclose(hi - lo, [0.1, 0.1, 0.05], atol=1e-6)  # y (0.05 tall) is now z
+
+
+def test_revolved_mesh_is_the_profile_turned_about_z():
+    can = symgrasp.revolved_mesh([(0, 0), (0.03, 0), (0.03, 0.12), (0, 0.12)], 48, name="test/can")
+    v = can.vertices
+    r = np.hypot(v[:, 0], v[:, 1])
+    assert v[:, 2].min() == 0 and abs(v[:, 2].max() - 0.12) < 1e-15  # resting on z = 0
+    assert np.all((np.abs(r - 0.03) < 1e-12) | (r < 1e-12))          # on the wall or a pole
+    with pytest.raises(symgrasp.InputError):
+        symgrasp.revolved_mesh([(0, 0), (0.03, 0)])

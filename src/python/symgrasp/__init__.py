@@ -34,6 +34,7 @@ from ._symgrasp import (  # noqa: F401
     metrics,
     read_cloud,
     read_depth,
+    revolved_mesh,
     set_log_level,
     write_cloud_ply,
 )
@@ -42,7 +43,7 @@ __version__ = _symgrasp.__version__
 
 __all__ = [
     "Completion", "Frame", "Grasp", "GraspPlan", "InputError", "Mesh", "View", "build_info", "complete", "execute",
-    "load_mesh", "locations", "methods", "metrics", "plan_grasps", "read_cloud", "read_depth", "render", "run",
+    "load_mesh", "locations", "methods", "metrics", "plan_grasps", "read_cloud", "read_depth", "render", "revolved_mesh", "run",
     "set_log_level", "simulate", "write_cloud_ply", "results",
 ]
 
